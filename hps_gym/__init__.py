@@ -20,7 +20,11 @@ __all__ = ["ENV_ID", "ConfigError", "EnvConfig", "HPSQuarterCarEnv", "HPSQuarter
 
 
 def register_envs() -> None:
-    """Register HPSQuarterCar-v0 with Gymnasium (idempotent; also the package entry point)."""
+    """Register HPSQuarterCar-v0 with Gymnasium (idempotent; runs on ``import hps_gym``).
+
+    Gymnasium 1.x has no plugin scan: ``gym.make("hps_gym:HPSQuarterCar-v0")`` (its
+    ``module:id`` form) imports this package first, which registers the env.
+    """
     import gymnasium as gym
 
     if ENV_ID in gym.registry:

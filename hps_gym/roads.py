@@ -10,7 +10,8 @@ Road types (all SI units):
   ``spacing`` metres apart (one bump by default).
 * :class:`ISO8608Road` - a random profile of an ISO 8608:2016 class (A-H) with
   displacement PSD G_d(n) = G_d(n0) (n / n0)^-w, n0 = 0.1 cycle/m, synthesised
-  by the inverse FFT of random-phase harmonics, reproducible from a seed.
+  by the inverse FFT of random-phase harmonics: a periodic profile fixed by
+  its fields (seed, class, speed, period), whatever span is simulated.
 
 Every road is evaluated by the one compiled function :func:`road_eval`, which
 the physics kernel calls at each RK4 stage; the Python methods call it too.
@@ -22,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields, is_dataclass
 from typing import Any
 
 import numpy as np
@@ -124,6 +125,16 @@ class Road:
     def rate(self, t) -> np.ndarray:
         """Rate dq/dt(t) [m/s]."""
         return self.height_rate(t)[1]
+
+    def cache_key(self) -> Any:
+        """A light hashable identity: the type and the compared field values.
+
+        It holds no profile arrays, so caches keyed by it (the env's passive
+        reference) stay small. A road that is not a dataclass is its own key.
+        """
+        if is_dataclass(self):
+            return (type(self),) + tuple(getattr(self, f.name) for f in fields(self) if f.compare)
+        return self
 
     def to_dict(self) -> dict[str, Any]:
         """The plain mapping that :func:`as_road` turns back into this road."""
@@ -247,9 +258,26 @@ def iso8608_profile(road_class: str, length: float, dx: float, rng: np.random.Ge
     return height, slope
 
 
+ISO8608_MIN_PERIOD = 200.0
+"""Shortest default period of an ISO 8608 profile [m]: over twice the longest
+wavelength 1 / n_min = 91 m, so the lowest band has several FFT lines."""
+ISO8608_PERIOD_TIME = 20.0
+"""The default period also covers this much driving at the road's speed [s]."""
+
+
 @dataclass(frozen=True)
 class ISO8608Road(Road):
-    """A random road of an ISO 8608 class passed at constant speed."""
+    """A random road of an ISO 8608 class passed at constant speed.
+
+    The profile is a pure function of the fields: the inverse FFT of
+    random-phase harmonics from ``numpy.random.default_rng(seed)`` over a
+    period of M samples (M a power of two covering ``length``, or by default
+    ``max(ISO8608_MIN_PERIOD, ISO8608_PERIOD_TIME * speed)``). FFT synthesis is
+    periodic, so a run longer than the period drives the same profile again,
+    seamlessly (height and slope). The same road object therefore gives the
+    same heights to the env, to :meth:`Road.height` and to the renderer,
+    whatever time span each asks for.
+    """
 
     road_class: str = "D"
     """ISO 8608 class "A" ... "H"."""
@@ -258,7 +286,8 @@ class ISO8608Road(Road):
     seed: int = 0
     """Seed of the profile (numpy default_rng)."""
     length: float = 0.0
-    """Profile length [m]; 0 = as long as the simulation needs (speed x duration)."""
+    """Least period of the profile [m] (rounded up to a power of two of samples);
+    0 = ``max(ISO8608_MIN_PERIOD, ISO8608_PERIOD_TIME * speed)``."""
     dx: float = 0.05
     """Sample spacing [m]."""
     waviness: float = 2.0
@@ -285,26 +314,31 @@ class ISO8608Road(Road):
         if int(self.seed) != self.seed:
             raise ValueError(f"seed={self.seed!r} must be an integer")
 
-    def profile(self, length: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """(height [m], slope [-]) samples spaced dx, at least ``length`` metres long."""
-        need = self.length if self.length > 0 else float(length or 1000.0)
-        key = need if self.length <= 0 else self.length
-        if key not in self._cache:
+    @property
+    def period(self) -> float:
+        """Period of the profile [m] (M dx, M the power of two of samples)."""
+        return self.profile()[0].size * self.dx
+
+    def profile(self) -> tuple[np.ndarray, np.ndarray]:
+        """(height [m], slope [-]) over one period, samples spaced dx (read-only arrays)."""
+        if "period" not in self._cache:
+            least = self.length if self.length > 0 else max(
+                ISO8608_MIN_PERIOD, ISO8608_PERIOD_TIME * self.speed)
             rng = np.random.default_rng(int(self.seed))
-            self._cache.clear()
-            self._cache[key] = iso8608_profile(self.road_class, need, self.dx, rng,
-                                               self.waviness, self.n_min, self.n_max)
-        return self._cache[key]
+            h, s = iso8608_profile(self.road_class, least, self.dx, rng, self.waviness,
+                                   self.n_min, self.n_max)
+            h.flags.writeable = False
+            s.flags.writeable = False
+            self._cache["period"] = (h, s)
+        return self._cache["period"]
 
     def encode(self, duration):
-        need = self.speed * duration + 2 * self.dx
-        if self.length > 0 and self.length < need:
-            raise ValueError(f"ISO 8608 road length={self.length} m is shorter than the "
-                             f"{need:.1f} m that {duration} s at {self.speed} m/s needs")
-        h, s = self.profile(need)
+        h, s = self.profile()
+        n = math.ceil(self.speed * max(duration, 0.0) / self.dx) + 3
+        idx = np.arange(n) % h.size  # periodic: the same profile again past one period
         rp = np.zeros(N_ROAD_PARAMS)
-        rp[:4] = self.speed, self.dx, 0.0, h.size
-        return PROFILE, rp, np.stack([h, s], axis=1)
+        rp[:4] = self.speed, self.dx, 0.0, n
+        return PROFILE, rp, np.stack([h[idx], s[idx]], axis=1)
 
     def to_dict(self) -> dict[str, Any]:
         d = {"type": self.type_name, "class": self.road_class}

@@ -62,6 +62,22 @@ def test_registered_with_both_entry_points() -> None:
     assert isinstance(env.unwrapped, HPSQuarterCarEnv)
 
 
+def test_gym_make_with_module_prefix_registers_in_a_fresh_interpreter() -> None:
+    """Gymnasium 1.x's entry point for packages: "module:EnvId" imports the module."""
+    import subprocess
+    import sys
+
+    code = ("import gymnasium as gym\n"
+            "assert 'HPSQuarterCar-v0' not in gym.registry\n"
+            "env = gym.make('hps_gym:HPSQuarterCar-v0')\n"
+            "venv = gym.make_vec('hps_gym:HPSQuarterCar-v0', num_envs=2, "
+            "vectorization_mode='vector_entry_point')\n"
+            "print(type(env.unwrapped).__name__, type(venv).__name__)\n")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert res.stdout.split() == ["HPSQuarterCarEnv", "HPSQuarterCarVectorEnv"]
+
+
 def _no_warnings(fn) -> None:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -166,6 +182,14 @@ def test_nan_or_infinite_action_raises_naming_it(bad: float) -> None:
             env.step(action)
     with pytest.raises(ValueError, match="exactly one element"):
         env.step(np.zeros(2))
+
+
+@pytest.mark.parametrize("bad", [10**400, 1j, np.array([1j]), "x", None, object()])
+def test_non_numeric_or_overflowing_action_is_a_value_error(bad) -> None:
+    env = HPSQuarterCarEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action"):
+        env.step(bad)
 
 
 def test_finite_actions_outside_the_box_are_clipped() -> None:
@@ -485,3 +509,43 @@ def test_human_render_uses_matplotlib_lazily() -> None:
     assert env._viewer is not None
     env.close()
     assert env._viewer is None
+
+
+def test_iso_road_and_reward_scale_do_not_depend_on_preview() -> None:
+    """The same ISO road gives the same heights and passive reference with or without
+    a road preview (the preview lengthens the simulated span, not the road)."""
+    road = {"type": "iso8608", "class": "D", "speed": 10.0, "seed": 3}
+    runs = []
+    for preview in ((), (0.5,)):
+        env = HPSQuarterCarEnv(road=road, preview=preview)
+        _, info = env.reset(seed=0)
+        q = [env.step(np.zeros(1, np.float32))[4]["road_height"] for _ in range(300)]
+        runs.append((info["reference_acceleration"], np.array(q), env.road))
+    assert runs[0][0] == runs[1][0]
+    assert np.array_equal(runs[0][1], runs[1][1])
+    t = (np.arange(300) + 1) * 0.01
+    assert np.array_equal(runs[0][2].height(t), runs[0][1])  # what Road.height and render see
+
+
+def test_reference_cache_keeps_no_road_profiles() -> None:
+    env = HPSQuarterCarEnv(road={"type": "iso8608", "class": "C", "speed": 8.0})
+    for seed in range(3):
+        env.reset(options={"road": {"type": "iso8608", "class": "C", "speed": 8.0,
+                                    "seed": 1000 + seed}})
+    assert core._REFERENCE_CACHE
+    from hps_gym.roads import Road
+
+    for key in core._REFERENCE_CACHE:
+        road_key = key[0]
+        assert not isinstance(road_key, Road)
+        parts = road_key if isinstance(road_key, tuple) else (road_key,)
+        assert not any(isinstance(p, (np.ndarray, dict, Road)) for p in parts)
+
+
+def test_a_bump_the_episode_never_reaches_is_an_error_naming_it() -> None:
+    env = HPSQuarterCarEnv()
+    slow = {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": 0.4}
+    with pytest.raises(ValueError, match=r"start=5 m.*speed=0.4 m/s.*duration=10 s"):
+        env.reset(seed=0, options={"road": slow})
+    _, info = env.reset(seed=0, options={"road": dict(slow, speed=0.6)})  # reached at 8.3 s
+    assert info["road"]["speed"] == 0.6

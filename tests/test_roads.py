@@ -91,6 +91,54 @@ def test_iso8608_rate_is_speed_times_slope_and_seeding():
     assert np.std(q) == pytest.approx(sigma, rel=0.5)
 
 
+def test_iso8608_road_is_fixed_by_its_fields_whatever_span_is_asked():
+    """Road.height over any span, and the kernel's profile for any duration, agree."""
+    road = roads.ISO8608Road("D", speed=10.0, seed=3)
+    t = np.linspace(0.0, 2.5, 501)
+    short = road.height(t)
+    assert np.array_equal(short, road.height(np.r_[t, 60.0])[:-1])
+    assert np.array_equal(short, roads.ISO8608Road("D", speed=10.0, seed=3).height(t))
+    _, _, p_short = road.encode(3.0)
+    _, _, p_long = road.encode(100.0)
+    assert np.array_equal(p_short, p_long[: p_short.shape[0]])
+
+
+def test_iso8608_profile_repeats_seamlessly_after_its_period():
+    road = roads.ISO8608Road("E", speed=8.0, seed=5)
+    assert road.period == pytest.approx(4096 * road.dx)  # 200 m least period -> 2^12 samples
+    assert road.period >= roads.ISO8608_MIN_PERIOD
+    fast = roads.ISO8608Road("E", speed=30.0, seed=5)
+    assert fast.period >= roads.ISO8608_PERIOD_TIME * fast.speed
+    t = np.linspace(1.0, 3.0, 401)
+    lag = road.period / road.speed
+    q0, dq0 = road.height_rate(t)
+    q1, dq1 = road.height_rate(t + lag)
+    np.testing.assert_allclose(q1, q0, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(dq1, dq0, rtol=0, atol=1e-10)
+    # no jump and no kink where the period wraps: the rate is the derivative there too
+    tw = lag + np.linspace(-0.05, 0.05, 101)
+    np.testing.assert_allclose(road.rate(tw), _finite_difference_rate(road, tw, 1e-5),
+                               rtol=1e-3, atol=1e-4)
+
+
+def test_iso8608_profile_arrays_are_read_only():
+    h, s = roads.ISO8608Road("C", speed=8.0, seed=1).profile()
+    with pytest.raises(ValueError):
+        h[0] = 1.0
+    with pytest.raises(ValueError):
+        s[0] = 1.0
+
+
+def test_cache_key_holds_no_profile_arrays():
+    road = roads.ISO8608Road("C", speed=8.0, seed=1)
+    road.profile()
+    key = road.cache_key()
+    assert key == roads.ISO8608Road("C", speed=8.0, seed=1).cache_key()
+    assert key != roads.ISO8608Road("C", speed=8.0, seed=2).cache_key()
+    assert not any(isinstance(x, (np.ndarray, dict)) for x in key)
+    hash(key)
+
+
 def test_mapping_errors_name_the_key():
     with pytest.raises(ValueError, match="frequncy"):
         roads.as_road({"type": "sine", "frequncy": 2.0})

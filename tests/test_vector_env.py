@@ -131,6 +131,8 @@ def test_bad_actions_raise_naming_the_car() -> None:
         venv.step(acts)
     with pytest.raises(ValueError, match="shape"):
         venv.step(np.zeros((3, 1)))
+    with pytest.raises(ValueError, match="real numbers.*complex"):
+        venv.step(np.zeros((4, 1), dtype=complex))
     disc = HPSQuarterCarVectorEnv(num_envs=2, action_type="discrete")
     disc.reset(seed=0)
     with pytest.raises(ValueError, match="car 1"):

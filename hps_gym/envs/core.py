@@ -546,7 +546,7 @@ class Core:
         out: list[tuple[float, float] | None] = [None] * len(roads)
         todo: dict[Any, list[int]] = {}
         for k, road in enumerate(roads):
-            key = (road, self._ref_key)
+            key = (road.cache_key() if isinstance(road, Road) else road, self._ref_key)
             try:
                 hit = _REFERENCE_CACHE.get(key)
             except TypeError:  # an unhashable custom road: never cached
@@ -607,7 +607,7 @@ class Core:
         """
         roads = []
         for i, rng in zip(idx, rngs):
-            roads.append(sampler.sample(rng))
+            roads.append(self._check_reachable(sampler.sample(rng)))
             if self.noise:
                 self.draw_noise(i, rng)
         self.set_roads(idx, roads)
@@ -615,6 +615,18 @@ class Core:
         reset_cars(self.pv, self.cfg, self.buf, self.kinds, self.rps, self.prof, self.out, obs,
                    np.asarray(idx, dtype=np.int64))
         return roads
+
+    def _check_reachable(self, road: Road) -> Road:
+        """The road, or a ValueError if it is a bump the episode never reaches."""
+        from hps_gym.roads import BumpRoad
+
+        if isinstance(road, BumpRoad) and road.start >= road.speed * self.config.duration:
+            raise ValueError(
+                f"half_sine road: the first bump starts at start={road.start:g} m, which "
+                f"speed={road.speed:g} m/s reaches after {road.start / road.speed:.3g} s, not "
+                f"within the episode (duration={self.config.duration:g} s); lower 'start' (or "
+                "'start_time') or raise 'speed'")
+        return road
 
     def step_all(self) -> np.ndarray:
         """Step every car (actions already in ``work[:, W_ACT]``); returns obs (n, n_obs).

@@ -297,7 +297,7 @@ class HPSQuarterCarEnv(gym.Env[np.ndarray, Any]):
         """
         if self._discrete:
             a = self._level(action)
-        elif type(action) is np.ndarray and action.size == 1:
+        elif type(action) is np.ndarray and action.size == 1 and action.dtype.kind in "fiu":
             a = action.item()
         else:
             a = self._as_float(action)
@@ -319,8 +319,10 @@ class HPSQuarterCarEnv(gym.Env[np.ndarray, Any]):
 
     def _as_float(self, action: Any) -> float:
         try:
+            if np.iscomplexobj(action):
+                raise TypeError("complex")
             arr = np.asarray(action, dtype=np.float64)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise ValueError(f"action={action!r} must be a number or an array of one "
                              "number") from None
         if arr.size != 1:

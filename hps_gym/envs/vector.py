@@ -218,6 +218,8 @@ class HPSQuarterCarVectorEnv(VectorEnv):
             return self._levels[a]
         if a.shape not in ((n, 1), (n,)):
             raise ValueError(f"actions must have shape ({n}, 1) or ({n},); got {a.shape}")
+        if a.dtype.kind not in "fiu":
+            raise ValueError(f"actions must be real numbers in [-1, 1]; got dtype {a.dtype}")
         a = a.reshape(n).astype(np.float64, copy=False)
         finite = np.isfinite(a)
         if not finite.all():
