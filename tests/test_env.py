@@ -542,10 +542,13 @@ def test_reference_cache_keeps_no_road_profiles() -> None:
         assert not any(isinstance(p, (np.ndarray, dict, Road)) for p in parts)
 
 
-def test_a_bump_the_episode_never_reaches_is_an_error_naming_it() -> None:
+def test_a_bump_the_episode_never_reaches_warns_once_naming_it() -> None:
     env = HPSQuarterCarEnv()
     slow = {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": 0.4}
-    with pytest.raises(ValueError, match=r"start=5 m.*speed=0.4 m/s.*duration=10 s"):
+    with pytest.warns(UserWarning, match=r"start=5 m.*speed=0.4 m/s.*duration=10 s.*flat"):
         env.reset(seed=0, options={"road": slow})
-    _, info = env.reset(seed=0, options={"road": dict(slow, speed=0.6)})  # reached at 8.3 s
-    assert info["road"]["speed"] == 0.6
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        env.reset(seed=0, options={"road": slow})  # once per env
+        fresh = HPSQuarterCarEnv()
+        fresh.reset(seed=0, options={"road": dict(slow, speed=0.6)})  # reached at 8.3 s

@@ -432,6 +432,7 @@ class Core:
         self.rps = np.zeros((self.n, 8))
         self.prof = np.zeros((1, 1, 2))
         self.roads: list[Road | None] = [None] * self.n
+        self._warned_unreached = False
         self.road_duration = config.duration + max(config.preview, default=0.0) + 2 * config.dt
         if n_threads is None:
             import numba
@@ -617,15 +618,20 @@ class Core:
         return roads
 
     def _check_reachable(self, road: Road) -> Road:
-        """The road, or a ValueError if it is a bump the episode never reaches."""
+        """The road; warns (once per batch) if it is a bump the episode never reaches."""
         from hps_gym.roads import BumpRoad
 
-        if isinstance(road, BumpRoad) and road.start >= road.speed * self.config.duration:
-            raise ValueError(
+        if (isinstance(road, BumpRoad) and road.start >= road.speed * self.config.duration
+                and not self._warned_unreached):
+            self._warned_unreached = True
+            import gymnasium as gym
+
+            gym.logger.warn(
                 f"half_sine road: the first bump starts at start={road.start:g} m, which "
                 f"speed={road.speed:g} m/s reaches after {road.start / road.speed:.3g} s, not "
-                f"within the episode (duration={self.config.duration:g} s); lower 'start' (or "
-                "'start_time') or raise 'speed'")
+                f"within the episode (duration={self.config.duration:g} s): this episode's "
+                "road is flat. Lower 'start' (or 'start_time'), raise 'speed' or lengthen "
+                "the episode (warned once per env).")
         return road
 
     def step_all(self) -> np.ndarray:
