@@ -25,6 +25,8 @@ def side_by_side(n: int, steps: int, seed: int, n_threads: int | None = None, **
         o, info = e.reset(seed=seed + i)
         assert np.array_equal(o, obs[i])
         assert info["reference_acceleration"] == infos["reference_acceleration"][i]
+        assert info["road"] == infos["road"][i] and infos["_road"][i]
+        assert infos["_reference_acceleration"][i] and infos["_reference_tire_load"][i]
     rng = np.random.default_rng(seed)
     resets = 0
     for k in range(steps):
@@ -113,8 +115,10 @@ def test_seed_list_reset_mask_and_road_option() -> None:
     venv.reset(seed=5)
     assert [r.to_dict() for r in venv.roads] == roads
     sine = {"type": "sine", "frequency": 1.5, "amplitude": 0.02}
-    venv.reset(options={"road": sine, "reset_mask": np.array([False, True, False])})
+    _, infos = venv.reset(options={"road": sine, "reset_mask": np.array([False, True, False])})
     assert [r.to_dict()["type"] for r in venv.roads][1] == "sine"
+    assert list(infos["_road"]) == [False, True, False]
+    assert infos["road"][1]["type"] == "sine" and infos["road"][0] is None
     assert venv.roads[0].to_dict() == roads[0]
     with pytest.raises(ValueError, match="unknown reset option"):
         venv.reset(options={"mask": None})

@@ -43,7 +43,9 @@ VECTOR_DOC = r"""
     from its own generator.
 
     ``infos`` of ``step``: the per-step keys of the single env, each an array
-    (N,) with an all-True mask ``"_<key>"``.
+    (N,) with an all-True mask ``"_<key>"``. ``reset`` adds the single env's
+    reset keys ``road`` (an object array of mappings), ``reference_acceleration``
+    and ``reference_tire_load``, masked to the cars it reset.
 
     Arguments: ``num_envs``, ``n_threads`` (None: numba's thread count),
     ``render_mode`` (``"rgb_array"``: frame of car 0), and every keyword of
@@ -154,8 +156,16 @@ class HPSQuarterCarVectorEnv(VectorEnv):
         obs = obs.reshape(self.num_envs, c.n_obs)
         self._last_obs = obs
         infos = self._infos()
+        reset = np.zeros(self.num_envs, dtype=bool)
+        reset[idx] = True
         infos["reference_acceleration"] = 1.0 / c.work[:, core.W_INV_AREF]
         infos["reference_tire_load"] = 1.0 / c.work[:, core.W_INV_FREF]
+        road_dicts = np.full(self.num_envs, None, dtype=object)
+        for i, road in zip(idx, roads):
+            road_dicts[i] = road.to_dict()
+        infos["road"] = road_dicts
+        for key in ("reference_acceleration", "reference_tire_load", "road"):
+            infos["_" + key] = reset
         return obs, infos
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
