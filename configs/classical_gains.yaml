@@ -6,96 +6,96 @@ version: 1
 meta:
   laws:
     skyhook_on_off:
-      J: 0.75644
+      J: 0.76881
       terms:
-        reward: -0.75644
-        reward_comfort: -0.44372
-        reward_travel: -0.00328
-        reward_tire_load: -0.30787
-        reward_chatter: -0.00158
-        S_aw_rms: -0.53667
-        S_dlc: -0.02046
-        S_travel_peak: -0.16908
-        stops_s: -0.04446
-      evaluations: 82
+        reward: -0.76881
+        reward_comfort: -0.46624
+        reward_travel: -0.00429
+        reward_tire_load: -0.29668
+        reward_chatter: -0.00161
+        S_aw_rms: -0.49906
+        S_dlc: -0.01833
+        S_travel_peak: -0.16657
+        stops_s: -0.03839
+      evaluations: 65
     skyhook_continuous:
-      J: 0.64732
+      J: 0.65799
       terms:
-        reward: -0.64732
-        reward_comfort: -0.30167
-        reward_travel: -0.00627
-        reward_tire_load: -0.32893
-        reward_chatter: -0.01046
-        S_aw_rms: -0.80989
-        S_dlc: -0.10903
-        S_travel_peak: -0.24768
-        stops_s: -0.03429
+        reward: -0.65799
+        reward_comfort: -0.3201
+        reward_travel: -0.00676
+        reward_tire_load: -0.32063
+        reward_chatter: -0.0105
+        S_aw_rms: -0.7983
+        S_dlc: -0.11847
+        S_travel_peak: -0.25584
+        stops_s: -0.02768
       evaluations: 14
     groundhook:
-      J: 0.91192
+      J: 0.91744
       terms:
-        reward: -0.91192
-        reward_comfort: -0.54024
-        reward_travel: -0.01544
-        reward_tire_load: -0.34897
-        reward_chatter: -0.00727
-        S_aw_rms: -0.72268
-        S_dlc: -0.08066
-        S_travel_peak: -0.10693
-        stops_s: -0.01446
-      evaluations: 16
+        reward: -0.91744
+        reward_comfort: -0.56524
+        reward_travel: -0.0155
+        reward_tire_load: -0.3293
+        reward_chatter: -0.0074
+        S_aw_rms: -0.66215
+        S_dlc: -0.08106
+        S_travel_peak: -0.11104
+        stops_s: -0.01625
+      evaluations: 12
     hybrid:
-      J: 0.65398
+      J: 0.65857
       terms:
-        reward: -0.65398
-        reward_comfort: -0.31134
-        reward_travel: -0.00671
-        reward_tire_load: -0.32618
+        reward: -0.65857
+        reward_comfort: -0.3295
+        reward_travel: -0.00603
+        reward_tire_load: -0.31328
         reward_chatter: -0.00976
-        S_aw_rms: -0.77162
-        S_dlc: -0.11002
-        S_travel_peak: -0.28496
-        stops_s: -0.03107
-      evaluations: 87
+        S_aw_rms: -0.75866
+        S_dlc: -0.11927
+        S_travel_peak: -0.28967
+        stops_s: -0.03089
+      evaluations: 101
     add:
-      J: 0.73337
+      J: 0.7438
       terms:
-        reward: -0.73337
-        reward_comfort: -0.40058
-        reward_travel: -0.00769
-        reward_tire_load: -0.31424
-        reward_chatter: -0.01087
-        S_aw_rms: -0.69625
-        S_dlc: -0.07525
-        S_travel_peak: -0.17166
-        stops_s: -0.02893
-      evaluations: 105
+        reward: -0.7438
+        reward_comfort: -0.44677
+        reward_travel: -0.00842
+        reward_tire_load: -0.2816
+        reward_chatter: -0.007
+        S_aw_rms: -0.59532
+        S_dlc: -0.10563
+        S_travel_peak: -0.1677
+        stops_s: -0.02821
+      evaluations: 64
     mixed_sh_add:
-      J: 0.65057
+      J: 0.66283
       terms:
-        reward: -0.65057
-        reward_comfort: -0.33038
-        reward_travel: -0.00441
-        reward_tire_load: -0.30829
-        reward_chatter: -0.00749
-        S_aw_rms: -0.72355
-        S_dlc: -0.07924
-        S_travel_peak: -0.21321
-        stops_s: -0.03982
-      evaluations: 144
+        reward: -0.66283
+        reward_comfort: -0.37478
+        reward_travel: -0.00424
+        reward_tire_load: -0.27733
+        reward_chatter: -0.00648
+        S_aw_rms: -0.6323
+        S_dlc: -0.10123
+        S_travel_peak: -0.22038
+        stops_s: -0.03696
+      evaluations: 117
   training_optimal_passive:
-    action: 0.5675
-    J: 0.80423
+    action: 0.5227
+    J: 0.81718
     terms:
-      reward: -0.80423
-      reward_comfort: -0.51851
-      reward_travel: -0.0061
-      reward_tire_load: -0.27961
+      reward: -0.81718
+      reward_comfort: -0.54139
+      reward_travel: -0.00766
+      reward_tire_load: -0.26812
       reward_chatter: -1.0e-05
-      S_aw_rms: -0.50635
-      S_dlc: -0.11142
-      S_travel_peak: -0.13846
-      stops_s: -0.03643
+      S_aw_rms: -0.46655
+      S_dlc: -0.11168
+      S_travel_peak: -0.12756
+      stops_s: -0.03589
   best_passive:
     diameter_mm: 15.0
     S_aw: -0.79781
@@ -110,21 +110,21 @@ meta:
   suite_version: '1'
 gains:
   add:
-    on_action: -0.505
-    off_action: 0.8535
+    on_action: -0.3655
+    off_action: 0.7379
   best_passive:
     action: 1.0
   groundhook_continuous:
-    zeta: 0.0263
+    zeta: 0.033
   hybrid:
-    zeta: 0.5257
-    alpha: 0.9828
+    zeta: 0.5148
+    alpha: 0.9787
   mixed_sh_add:
-    crossover_hz: 1.1245
-    on_action: -0.2292
-    off_action: 0.9067
+    crossover_hz: 1.0594
+    on_action: -0.2583
+    off_action: 0.7951
   skyhook_continuous:
-    zeta: 0.6871
+    zeta: 0.6237
   skyhook_on_off:
-    on_action: 0.3599
-    off_action: 0.9417
+    on_action: 0.3113
+    off_action: 0.8995
