@@ -1676,7 +1676,11 @@ def _gaps_section(rep: Reproduction) -> str:
         "",
         "### Sensitivity study (one parameter at a time, both struts)", "",
         "Steady state unless the label says otherwise; 'RMS log residual' over the 21 "
-        "numbers; increases in %.", "",
+        "numbers; increases in %. Rows whose strut packs onto the bump stop from 2 Hz on "
+        "(V0 = 52 L, Table II's 14 bar) are sensitive to rounding: the impacts make the "
+        "steady response irregular, and a change of about 1e-13 in the sine road's "
+        "evaluation (2026-12-13) moved their front 4 Hz figures by up to 10 % (vertical "
+        "2166 to 1979 % at V0 = 52 L). Read those rows to one significant figure.", "",
         sensitivity_table(rep.sensitivity)]
     return "\n".join(lines)
 

@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit, prange
 
 from hps_gym._numba_cache import bind_caches
-from hps_gym.roads import road_eval
+from hps_gym.roads import SINE, road_eval, sine_from_phase, sine_phase, sine_rotate, sine_rotation
 
 # Indices of the packed parameter vector (see pack_params).
 (MB, MA, KT, CT, W, PS, VS, AB, NPOLY, VMIN, KD, A2, CF, XB, XR, KS, CS, IMB, IMA, LVS, LVMIN,
@@ -157,6 +157,11 @@ def _advance(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof):
     first-order lag discretised exactly (alpha = 1 - exp(-h / tau); 1 = no
     lag), rate-limited to |change| <= max_da [m^2 per step], and is then
     held over the RK4 step.
+
+    A sine road's phase is advanced from one half step to the next by a
+    rotation (two multiply-adds) instead of a sin and a cos at every half
+    step; it restarts from the exact phase at each call, so over the nsub
+    substeps of one call it drifts by a few ulp (about 1e-15 relative).
     """
     hh = 0.5 * h
     h6 = h / 6.0
@@ -164,7 +169,14 @@ def _advance(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof):
         zb, za, vb, va = s[i, 0], s[i, 1], s[i, 2], s[i, 3]
         a = area[i]
         kind = kinds[i]
-        q0, dq0 = road_eval(kind, rps, i, prof, t[i])
+        sine = kind == SINE
+        sn, cs, cr, sr = 0.0, 1.0, 1.0, 0.0
+        if sine:
+            sn, cs = sine_phase(rps, i, t[i])
+            cr, sr = sine_rotation(rps, i, hh)
+            q0, dq0 = sine_from_phase(rps, i, sn, cs)
+        else:
+            q0, dq0 = road_eval(kind, rps, i, prof, t[i])
         for j in range(nsub):
             d = alpha * (cmd[i] - a)
             if d > max_da:
@@ -173,9 +185,15 @@ def _advance(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof):
                 d = -max_da
             a += d
             ir, ic = orifice_factors(pv, i, a)
-            tj = t[i] + j * h
-            qm, dqm = road_eval(kind, rps, i, prof, tj + hh)
-            q1, dq1 = road_eval(kind, rps, i, prof, tj + h)
+            if sine:
+                sn, cs = sine_rotate(sn, cs, cr, sr)
+                qm, dqm = sine_from_phase(rps, i, sn, cs)
+                sn, cs = sine_rotate(sn, cs, cr, sr)
+                q1, dq1 = sine_from_phase(rps, i, sn, cs)
+            else:
+                tj = t[i] + j * h
+                qm, dqm = road_eval(kind, rps, i, prof, tj + hh)
+                q1, dq1 = road_eval(kind, rps, i, prof, tj + h)
             ab1, aa1 = accelerations(pv, i, zb, za, vb, va, ir, ic, q0, dq0)
             vb2 = vb + hh * ab1
             va2 = va + hh * aa1

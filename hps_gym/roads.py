@@ -39,11 +39,36 @@ ISO8608_CLASSES = {c: 16e-6 * 4.0**i for i, c in enumerate("ABCDEFGH")}
 
 
 @njit(cache=True, inline="always")
+def sine_phase(rps, i, t):
+    """(sin, cos) of packed sine road i's phase omega t + phase at time t [s]."""
+    arg = rps[i, 1] * t + rps[i, 2]
+    return math.sin(arg), math.cos(arg)
+
+
+@njit(cache=True, inline="always")
+def sine_rotation(rps, i, dt):
+    """(cos, sin) of the phase advance omega dt of packed sine road i over dt [s]."""
+    return math.cos(rps[i, 1] * dt), math.sin(rps[i, 1] * dt)
+
+
+@njit(cache=True, inline="always")
+def sine_rotate(sn, cs, cr, sr):
+    """(sin, cos) of the phase advanced by the rotation (cr, sr) of :func:`sine_rotation`."""
+    return sn * cr + cs * sr, cs * cr - sn * sr
+
+
+@njit(cache=True, inline="always")
+def sine_from_phase(rps, i, sn, cs):
+    """Height [m] and rate [m/s] of packed sine road i (Eq. 14) from (sin, cos) of its phase."""
+    return rps[i, 0] * sn, rps[i, 0] * rps[i, 1] * cs
+
+
+@njit(cache=True, inline="always")
 def road_eval(kind, rps, i, prof, t):
     """Height [m] and rate [m/s] at time t [s] of packed road i (kind, rps (N, 8), prof)."""
     if kind == SINE:
-        arg = rps[i, 1] * t + rps[i, 2]
-        return rps[i, 0] * math.sin(arg), rps[i, 0] * rps[i, 1] * math.cos(arg)
+        sn, cs = sine_phase(rps, i, t)
+        return sine_from_phase(rps, i, sn, cs)
     if kind == BUMPS:
         x = rps[i, 2] * t - rps[i, 3]
         if x < 0.0:

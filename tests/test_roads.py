@@ -157,3 +157,23 @@ def test_to_dict_round_trip(road):
     again = roads.as_road(road.to_dict())
     t = np.linspace(0, 5, 1001)
     assert np.array_equal(road.height(t), again.height(t))
+
+
+@pytest.mark.parametrize("nsub", [1, 10, 100])
+def test_sine_rotation_tracks_the_exact_phase_over_a_control_step(nsub):
+    """The integrator advances a sine road's phase by rotations (physics._advance):
+    over 2 nsub half steps it stays within a few ulp of sin/cos of the exact phase."""
+    kind, rp, _ = roads.SineRoad(0.05, 4.7, 0.3).encode(1.0)
+    rps = rp[None]
+    t0, hh = 1.234, 0.5 * 0.01 / nsub  # small phase: its own rounding stays ~1e-15
+    sn, cs = roads.sine_phase(rps, 0, t0)
+    cr, sr = roads.sine_rotation(rps, 0, hh)
+    worst = 0.0
+    for k in range(1, 2 * nsub + 1):
+        sn, cs = roads.sine_rotate(sn, cs, cr, sr)
+        es, ec = roads.sine_phase(rps, 0, t0 + k * hh)
+        worst = max(worst, abs(sn - es), abs(cs - ec))
+    assert worst < 5e-14
+    q, dq = roads.sine_from_phase(rps, 0, sn, cs)
+    assert (q, dq) == pytest.approx(roads.road_eval(kind, rps, 0, np.zeros((1, 1, 2)),
+                                                    t0 + 2 * nsub * hh), abs=1e-13)
