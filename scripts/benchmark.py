@@ -3,7 +3,9 @@
 Three figures, each against its target from issue 3:
 
 1. single env through ``gym.make`` (default wrappers) vs ``gym.make("CartPole-v1")``,
-   steps per second measured interleaved in the same process (target: >= 3x);
+   steps per second measured interleaved in the same process (target: >= 3x),
+   with the lower bound of any env of this API and integrator: an API floor (the
+   same step without physics) plus the physics of one step in compiled code;
 2. the native vector env, car-steps per second for N = 1 ... 16384 (target:
    >= 1.5 M at N = 4096 on 2 cores), next to the bare physics kernel;
 3. first import plus first step in a fresh interpreter on a warm numba cache
@@ -78,29 +80,142 @@ def time_steps(env, actions: list, n: int) -> tuple[float, float]:
     return (time.perf_counter() - t0) / n, (time.process_time() - c0) / n
 
 
+FLOOR_ID = "HPSApiFloor-v0"
+"""Private id of the API-floor env of :func:`make_floor_env` (never used outside this script)."""
+
+
+def make_floor_env():
+    """``gym.make`` of an env with HPSQuarterCar-v0's spaces and API but no physics.
+
+    Its step does what the real step does around the physics and nothing else:
+    the action check, one compiled call returning a fresh float32 observation,
+    and the same fresh info dict of 18 floats (built by the env's own
+    ``_unpack`` from a row like the env's). Its rate bounds what any env with
+    this API can reach through ``gym.make`` on this machine.
+    """
+    import gymnasium as gym
+    from numba import njit
+
+    from hps_gym.envs import core
+    from hps_gym.envs.quarter_car import _unpack
+
+    real = gym.make("HPSQuarterCar-v0").unwrapped
+    real.reset(seed=0)
+    row = real._row.copy()
+    obs_space, act_space = real.observation_space, real.action_space
+
+    @njit(cache=False)
+    def kernel(buf, a):
+        buf[0] = a
+        obs = np.empty(buf.shape[0], dtype=np.float32)
+        for j in range(buf.shape[0]):
+            obs[j] = buf[j]
+        return obs
+
+    buf = np.zeros(obs_space.shape[0])
+    call = core.entry_point(kernel, (buf, 0.0))
+
+    class ApiFloorEnv(gym.Env):
+        observation_space, action_space = obs_space, act_space
+
+        def reset(self, *, seed=None, options=None):
+            super().reset(seed=seed)
+            return np.zeros(obs_space.shape, dtype=np.float32), {}
+
+        def step(self, action):
+            a = action.item()
+            if a - a != 0.0:
+                raise ValueError(f"action={action!r} is not finite")
+            obs = call(buf, a)
+            reward, terminated, truncated, info = _unpack(row.tolist())
+            return obs, reward, terminated, truncated, info
+
+    if FLOOR_ID not in gym.registry:
+        gym.register(FLOOR_ID, entry_point=ApiFloorEnv)
+    return gym.make(FLOOR_ID)
+
+
 def bench_single(rounds: int, n: int) -> dict:
+    """Steps/s through ``gym.make`` of CartPole-v1, HPSQuarterCar-v0 and the API floor.
+
+    The three are timed in interleaved rounds (medians) so that they see the
+    same machine state.
+    """
     import gymnasium as gym
 
     import hps_gym  # noqa: F401
 
     cart = gym.make("CartPole-v1")
     hps = gym.make("HPSQuarterCar-v0")
+    floor = make_floor_env()
     rng = np.random.default_rng(0)
     cart_actions = [int(a) for a in rng.integers(0, 2, 4096)]
     hps_actions = [a.astype(np.float32) for a in rng.uniform(-1, 1, (4096, 1))]
-    time_steps(cart, cart_actions, 2000)
-    time_steps(hps, hps_actions, 2000)
-    cart_t, hps_t = [], []
-    for _ in range(rounds):  # interleaved so both see the same machine state
-        cart_t.append(time_steps(cart, cart_actions, n))
-        hps_t.append(time_steps(hps, hps_actions, n))
-    c = statistics.median(w for w, _ in cart_t)
-    h = statistics.median(w for w, _ in hps_t)
-    c_cpu = statistics.median(u for _, u in cart_t)
-    h_cpu = statistics.median(u for _, u in hps_t)
+    envs = {"cartpole": (cart, cart_actions), "hps": (hps, hps_actions),
+            "floor": (floor, hps_actions)}
+    for env, actions in envs.values():
+        time_steps(env, actions, 2000)
+    times: dict[str, list[tuple[float, float]]] = {k: [] for k in envs}
+    for _ in range(rounds):
+        for key, (env, actions) in envs.items():
+            times[key].append(time_steps(env, actions, n))
+    wall = {k: statistics.median(w for w, _ in v) for k, v in times.items()}
+    cpu = {k: statistics.median(u for _, u in v) for k, v in times.items()}
+    c, h, f = wall["cartpole"], wall["hps"], wall["floor"]
     return {"cartpole_sps": 1.0 / c, "hps_sps": 1.0 / h, "ratio": c / h,
-            "cartpole_us": c * 1e6, "hps_us": h * 1e6, "ratio_cpu": c_cpu / h_cpu,
-            "cartpole_cpu_us": c_cpu * 1e6, "hps_cpu_us": h_cpu * 1e6, "wrappers": str(hps)}
+            "cartpole_us": c * 1e6, "hps_us": h * 1e6, "ratio_cpu": cpu["cartpole"] / cpu["hps"],
+            "cartpole_cpu_us": cpu["cartpole"] * 1e6, "hps_cpu_us": cpu["hps"] * 1e6,
+            "floor_us": f * 1e6, "floor_ratio": c / f, "wrappers": str(hps)}
+
+
+BOUND_ROADS = {
+    "sine 2 Hz, 0.05 m": {"type": "sine", "frequency": 2.0, "amplitude": 0.05},
+    "paper half-sine bump, 5 m/s": {"type": "half_sine", "height": 0.065, "length": 0.64,
+                                    "speed": 5.0},
+    "ISO 8608 class D, 10 m/s": {"type": "iso8608", "class": "D", "speed": 10.0},
+}
+"""Roads of :func:`bench_physics_one_car` (a paper sine and bump, a haul road)."""
+
+
+def bench_physics_one_car(steps: int = 1000, repeats: int = 20) -> dict[str, float]:
+    """Microseconds of ``physics.advance`` per control step for one car, no call overhead.
+
+    One default front/full car, the env's default step (10 RK4 substeps of 1 ms),
+    advanced ``steps`` control steps inside one compiled loop (best of
+    ``repeats``), so the figure is the arithmetic alone: the least physics any
+    single-env step with this integrator must pay.
+    """
+    from numba import njit
+
+    from hps_gym import physics
+    from hps_gym.envs.config import EnvConfig
+    from hps_gym.params import preset
+    from hps_gym.roads import as_road, pack_roads
+
+    config = EnvConfig()
+    dt, nsub = config.dt, config.substeps
+    car = preset("front", "full")
+    pv = car.to_vector()[None]
+
+    @njit(cache=False)
+    def run(pv, s, t, area, cmd, kinds, rps, prof, n, h, nsub, dt):
+        for k in range(n):
+            physics.advance(pv, s, t, h, nsub, area, cmd, 1.0, np.inf, kinds, rps, prof)
+            t[0] = (k + 1) * dt
+
+    out = {}
+    for name, spec in BOUND_ROADS.items():
+        kinds, rps, prof = pack_roads([as_road(spec)], steps * dt + 1.0)
+        area = np.full(1, car.strut.orifice_area)
+        best = math.inf
+        for r in range(repeats + 1):
+            s, t = np.zeros((1, 4)), np.zeros(1)
+            t0 = time.perf_counter()
+            run(pv, s, t, area, area.copy(), kinds, rps, prof, steps, dt / nsub, nsub, dt)
+            if r:  # the first run compiles
+                best = min(best, time.perf_counter() - t0)
+        out[name] = best / steps * 1e6
+    return out
 
 
 def bench_vector(sizes: tuple[int, ...], steps: int, repeats: int = 2) -> list[dict]:
@@ -212,6 +327,16 @@ def write_doc(single: dict, vector: list[dict], first_step: tuple[list[float], l
         f"{single['hps_cpu_us']:.2f} vs {single['cartpole_cpu_us']:.2f} us = "
         f"{single['ratio_cpu']:.2f}x | >= 3x CartPole | {ok(single['ratio'] >= 3)} |",
     ]
+    lines.append(f"| API floor via `gym.make`: same spaces, fresh obs and info dict, no physics "
+                 f"| {single['floor_us']:.2f} us/step = {single['floor_ratio']:.2f}x CartPole "
+                 "| (bound) | |")
+    phys = single["physics_us"]
+    cheapest = min(phys.values())
+    bound = single["cartpole_us"] / (single["floor_us"] + cheapest)
+    lines.append(f"| best possible single env = API floor + physics of one step "
+                 f"({cheapest:.2f} us on the cheapest road below) | "
+                 f"{single['floor_us'] + cheapest:.2f} us/step = {bound:.2f}x CartPole | "
+                 f">= 3x CartPole | {ok(bound >= 3)} |")
     if v4096:
         lines.append(f"| vector env, N = 4096, car-steps/s | {v4096['env_cps'] / 1e6:.2f} M "
                      f"({v4096['threads']} threads) | >= 1.5 M | "
@@ -222,6 +347,25 @@ def write_doc(single: dict, vector: list[dict], first_step: tuple[list[float], l
         f"{statistics.median(first_cpu):.2f} s) | < 2 s | {ok(statistics.median(first) < 2.0)} |",
         "",
         f"Single env wrappers: `{single['wrappers']}`.",
+        "",
+        "## Single env: why 3x CartPole is out of reach",
+        "",
+        "The API floor is an env with HPSQuarterCar-v0's spaces whose step does only",
+        "what the real step does around the physics: the action check, one compiled",
+        "call returning a fresh float32 observation, and the fresh info dict of 18",
+        "floats the issue asks for (`scripts/benchmark.py: make_floor_env`). The physics",
+        "is `physics.advance` for one car and one 10 ms control step (10 RK4 substeps",
+        "of 1 ms, the step issue 2 verified), looped inside compiled code, so no call",
+        "overhead is counted. Their sum is a lower bound of any single-env step with",
+        "this API and this integrator:",
+        "",
+        "| road | physics per control step, us | floor + physics, us | bound vs CartPole |",
+        "|---|---|---|---|",
+    ]
+    for name, us in phys.items():
+        lines.append(f"| {name} | {us:.2f} | {single['floor_us'] + us:.2f} | "
+                     f"{single['cartpole_us'] / (single['floor_us'] + us):.2f}x |")
+    lines += [
         "",
         "## Vector env: car-steps per second",
         "",
@@ -247,39 +391,45 @@ def write_doc(single: dict, vector: list[dict], first_step: tuple[list[float], l
 
 
 READING = """
-Where the time goes in one 10 ms control step. The physics kernel
-(`physics.advance`) runs 10 RK4 substeps = 40 force evaluations, each with a
-log and an exp (gas law), and up to 21 road evaluations (a sine road costs a
-sin and a cos each): about 1.0-1.4 us per car-step on this CPU in a batch,
-2-2.5 us for one car. The env layer adds, in the same compiled call, the
-output signals, the Wk filter, the reward terms and the observation (about
-0.3 us per car, inlined), then for the single env numba's call (about 0.3 us),
-the action check, the fresh info dict of 18 floats that the API promises
-(about 1 us) and the two default wrappers (about 0.2 us). CartPole-v1's step
-is one Euler step in plain Python (about 6 us here), so the 10 RK4 substeps
-alone cost a third to a half of a CartPole step. 10 substeps are needed:
+Where the time goes in one single-env step (the tables above give the
+figures). The physics kernel (`physics.advance`) runs 10 RK4 substeps = 40
+force evaluations, each with a log and an exp (gas law), plus up to 21 road
+evaluations. For one car these are one long chain of dependent arithmetic
+(each RK4 stage needs the previous one), so the cost is latency, not
+throughput: about 0.9-1.1 us per control step even with no call overhead
+(the gas law's log and exp alone are about a third of it). The rest of the
+compiled call (output signals, Wk filter, reward terms, observation) and
+numba's call take about 1.3 us,
+and the Python side (action check, the fresh 18-float info dict, the two
+default wrappers) about 2 us. CartPole-v1's step is one Euler step in plain
+Python.
+
+The bound row above is the point: an env with this API and no physics at all
+runs at only about 3.4x CartPole here, so the 3x target leaves about 0.2 us
+for 10 RK4 substeps of a nonlinear 2-DOF model, several times less than the
+substeps cost inside compiled code. Fewer substeps do not help either:
 h <= 1.5-2.4 ms is RK4's stability limit with the valve nearly closed
-(`physics.max_stable_step`). A 3x CartPole single step is out of reach of any
-Python env layer on this kernel.
+(`physics.max_stable_step`), and h = 2 ms would cost 16x the integration
+error issue 2 verified. The issue's target was presumably set from the brief's
+CartPole figure (about 58k steps/s); this machine runs CartPole-v1 at about
+140-170k steps/s, and HPSQuarterCar-v0 at about 220-240k steps/s, which is
+about 4x that 58k figure.
 
 The vector env does everything per car in one parallel numba call; its rate
-follows the physics kernel ("env / physics" above). Two changes inside
-`physics.py`/`roads.py` (not applied here; measured on a prototype, same
-machine, N = 2048-4096, serial): marking the scalar helpers (`elastic_force`,
-`orifice_factors`, `damping_force`, `stop_force`, `tire_force`,
-`accelerations`, `road_eval`, `_hermite`) `inline="always"` makes
-`physics.advance` about 1.3x faster with bit-identical results (a call that
-passes the parameter array costs reference counting and argument marshalling
-40-60 times per car-step); evaluating the sine road by a rotation recurrence
-inside the substep loop instead of sin/cos at every half step makes it about
-1.7x faster on sine roads (state within 2e-14 relative). Together they would
-bring N = 4096 above 1.5 M car-steps/s on two cores.
+follows the physics kernel ("env / physics" above). All scalar helpers of the
+force laws and roads are inlined (`inline="always"`, bit-identical results,
+about 1.3x faster than calls), and the integrator advances a sine road's
+phase by a rotation between half steps instead of a sin and a cos at each
+(`roads.sine_rotate`; about 1.4x faster serial at N = 4096 per
+`docs/integrator.md`, trajectories within 3e-12 of the previous kernel after
+13 s, integrator accuracy unchanged at its printed precision).
 
 On a busy machine use `n_threads=1`: the parallel kernel synchronises its
 threads every step and degrades badly when another process holds a core.
-Even idle, this 2-vCPU VM varies by about 10-15 % between runs of the same
-build (the N = 4096 figure came out between 1.33 and 1.49 M car-steps/s in
-quiet runs on 2026-12-13); rerun a few times before comparing builds.
+Even idle, this 2-vCPU VM varies by 10-25 % between runs of the same build
+(2026-12-13, this build: N = 4096 at 1.42 and 1.76 M car-steps/s in two full
+runs, 1.81-1.98 M in five `--quick` runs; CartPole-v1 at 6.7-9.0 us per
+step); rerun a few times before comparing builds.
 """
 
 
@@ -304,6 +454,13 @@ def main(argv: list[str] | None = None) -> int:
           f"CartPole-v1 {single['cartpole_sps']:,.0f} steps/s ({single['cartpole_us']:.2f} us): "
           f"ratio {single['ratio']:.2f}x (target >= 3x); CPU time {single['hps_cpu_us']:.2f} vs "
           f"{single['cartpole_cpu_us']:.2f} us = {single['ratio_cpu']:.2f}x")
+    print(f"  API floor (same spaces, obs and info, no physics): {single['floor_us']:.2f} us "
+          f"= {single['floor_ratio']:.2f}x CartPole")
+    print("physics alone, one car, one control step ...", flush=True)
+    physics_us = bench_physics_one_car(steps=300 if quick else 1000)
+    for name, us in physics_us.items():
+        print(f"  {name}: {us:.2f} us")
+    single["physics_us"] = physics_us
     print("vector env ...", flush=True)
     vector = bench_vector(tuple(args.sizes), steps=200 if quick else 1000)
     meta["load_after"] = loadavg()
