@@ -552,3 +552,31 @@ def test_a_bump_the_episode_never_reaches_warns_once_naming_it() -> None:
         env.reset(seed=0, options={"road": slow})  # once per env
         fresh = HPSQuarterCarEnv()
         fresh.reset(seed=0, options={"road": dict(slow, speed=0.6)})  # reached at 8.3 s
+
+
+def test_random_iso_roads_are_scored_by_their_own_passive_run_and_not_memoised() -> None:
+    """Drawn-seed ISO roads: every episode's passive comfort term averages exactly -w
+    (the reference is that road's passive run), and the sampler keeps no road
+    (each holds its profile; a drawn seed never recurs)."""
+    env = HPSQuarterCarEnv(road={"type": "iso8608", "class": ["C", "E"],
+                                 "speed": {"uniform": [6.0, 14.0]}}, duration=2.0)
+    seeds = set()
+    for k in range(3):
+        env.reset(seed=k)
+        seeds.add(env.road.seed)
+        rc = [env.step(np.zeros(1, np.float32))[4]["reward_comfort"]
+              for _ in range(env.config.n_steps)]
+        assert np.mean(rc) == pytest.approx(-1.0, rel=1e-9)
+    assert len(seeds) == 3
+    node = env._sampler._node
+    params_ = [p for p in _walk(node) if hasattr(p, "_memo")]
+    assert params_ and all(not p._memo for p in params_)
+
+
+def _walk(node):
+    """Every object inside a RoadSampler node tree."""
+    if isinstance(node, (list, tuple)):
+        for part in node:
+            yield from _walk(part)
+    else:
+        yield node

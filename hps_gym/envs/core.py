@@ -535,15 +535,21 @@ class Core:
             self.work[idx, W_INV_AREF] = self._fixed_inv[0]
             self.work[idx, W_INV_FREF] = self._fixed_inv[1]
             return
-        refs = self.passive_refs([self.roads[i] for i in idx])
+        refs = self.passive_refs(idx)
         r = self.config.reward
         w = self.car.static_tire_load
         for i, (ms_aw, ms_ft) in zip(idx, refs):
             self.work[i, W_INV_AREF] = 1.0 / max(math.sqrt(ms_aw), r.a_ref_floor)
             self.work[i, W_INV_FREF] = 1.0 / max(math.sqrt(ms_ft), r.tire_ref_floor * w)
 
-    def passive_refs(self, roads: Sequence[Road | None]) -> list[tuple[float, float]]:
-        """(mean a_w^2, mean F_t^2) of the passive strut over an episode on each road (cached)."""
+    def passive_refs(self, idx: Sequence[int]) -> list[tuple[float, float]]:
+        """(mean a_w^2, mean F_t^2) of the passive strut over an episode on the road of
+        each car ``idx[k]`` (cached by road; set by :meth:`set_roads` first).
+
+        The passive runs read the roads as :meth:`set_roads` packed them (no second
+        encoding of an ISO profile).
+        """
+        roads = [self.roads[i] for i in idx]
         out: list[tuple[float, float] | None] = [None] * len(roads)
         todo: dict[Any, list[int]] = {}
         for k, road in enumerate(roads):
@@ -558,14 +564,14 @@ class Core:
                 todo.setdefault(key, []).append(k)
         if todo:
             keys = list(todo)
-            sims = [roads[todo[key][0]] for key in keys]
-            from hps_gym.roads import pack_roads
-
-            kinds, rps, prof = pack_roads(sims, self.road_duration)
-            pv = np.ascontiguousarray(self.pv[: 1].repeat(len(sims), axis=0))
+            cars = [idx[todo[key][0]] for key in keys]  # one car per distinct road
+            kinds = self.kinds[cars]
+            rps = self.rps[cars]  # a profile road's rps[4] is its row of self.prof
+            prof = self.prof
+            pv = np.ascontiguousarray(self.pv[: 1].repeat(len(cars), axis=0))
             cfg = self.cfg.copy()
             cfg[C_NOISE] = 0.0
-            n_chunks = min(self.n_chunks, len(sims))
+            n_chunks = min(self.n_chunks, len(cars))
             if n_chunks > 1:
                 res = passive_reference_parallel(pv, cfg, kinds, rps, prof, n_chunks)
             else:

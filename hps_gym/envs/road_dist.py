@@ -69,6 +69,9 @@ from t = 1 s). 106 distinct roads in all."""
 
 _BUMP_TIMING = ("start_time", "period")
 _MEMO_SIZE = 4096
+"""Most memoised roads per road type of a spec (a spec whose fields take finitely many values)."""
+_PROFILE_MEMO_SIZE = 256
+"""The same for ISO 8608 roads, which carry their profile (about 0.1 MB each)."""
 
 
 class _Dist:
@@ -131,6 +134,11 @@ class _Param:
                 raise ValueError(f"road key(s) {bad} apply to type 'half_sine' only")
         self.fields = [_Dist(k, v) for k, v in spec.items()]
         self.draw_seed = self.type == "iso8608" and "seed" not in spec
+        # Memoise only when the fields take finitely many values: a drawn seed or a
+        # continuous field almost never repeats, and an ISO road holds its profile.
+        finite = not self.draw_seed and all(f.kind in ("const", "choice") for f in self.fields)
+        self._memo_size = 0 if not finite else (
+            _PROFILE_MEMO_SIZE if self.type == "iso8608" else _MEMO_SIZE)
         self._memo: dict[Any, Road] = {}
         self._check()
 
@@ -147,7 +155,9 @@ class _Param:
                 self.build({**base, f.name: v}, 0)
 
     def build(self, values: dict[str, Any], seed: int | None) -> Road:
-        """The road for drawn field values (memoised: roads are immutable)."""
+        """The road for drawn field values (memoised when it may recur: roads are immutable)."""
+        if not self._memo_size:
+            return self._build(values, seed)
         try:
             key = (tuple(values.items()), seed)
             road = self._memo.get(key)
@@ -155,7 +165,7 @@ class _Param:
             return self._build(values, seed)
         if road is None:
             road = self._build(values, seed)
-            if len(self._memo) >= _MEMO_SIZE:
+            if len(self._memo) >= self._memo_size:
                 self._memo.pop(next(iter(self._memo)))
             self._memo[key] = road
         return road
