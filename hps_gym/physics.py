@@ -160,8 +160,9 @@ def _advance(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof):
 
     A sine road's phase is advanced from one half step to the next by a
     rotation (two multiply-adds) instead of a sin and a cos at every half
-    step; it restarts from the exact phase at each call, so over the nsub
-    substeps of one call it drifts by a few ulp (about 1e-15 relative).
+    step; it restarts from the exact phase at each call, and its rounding
+    grows about linearly with nsub (about 1e-15 at nsub = 10, 1e-13 at 1000,
+    5e-13 at 10000: always far below the integration error).
     """
     hh = 0.5 * h
     h6 = h / 6.0

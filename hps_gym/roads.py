@@ -155,9 +155,11 @@ class Road:
         """A light hashable identity: the type and the compared field values.
 
         It holds no profile arrays, so caches keyed by it (the env's passive
-        reference) stay small. A road that is not a dataclass is its own key.
+        reference) stay small. Only a frozen dataclass with field equality is
+        identified by its fields; any other road is its own key.
         """
-        if is_dataclass(self):
+        dc = getattr(type(self), "__dataclass_params__", None)
+        if is_dataclass(self) and dc is not None and dc.eq and dc.frozen:
             return (type(self),) + tuple(getattr(self, f.name) for f in fields(self) if f.compare)
         return self
 
@@ -321,7 +323,7 @@ class ISO8608Road(Road):
     """Lowest spatial frequency [cycle/m]."""
     n_max: float = 2.83
     """Highest spatial frequency [cycle/m]."""
-    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
     type_name = "iso8608"
     kind = PROFILE
 
@@ -336,6 +338,10 @@ class ISO8608Road(Road):
         if not 0 < self.n_min < self.n_max < 0.5 / self.dx:
             raise ValueError(f"need 0 < n_min={self.n_min} < n_max={self.n_max} < "
                              f"1/(2 dx)={0.5 / self.dx}")
+        if 0 < self.length < 1.0 / self.n_min:
+            raise ValueError(f"length={self.length!r} m is shorter than the longest wavelength "
+                             f"1/n_min = {1.0 / self.n_min:.4g} m of the band: the period "
+                             "could not hold it (give 0 for the default period)")
         if int(self.seed) != self.seed:
             raise ValueError(f"seed={self.seed!r} must be an integer")
 

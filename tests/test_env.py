@@ -184,7 +184,9 @@ def test_nan_or_infinite_action_raises_naming_it(bad: float) -> None:
         env.step(np.zeros(2))
 
 
-@pytest.mark.parametrize("bad", [10**400, 1j, np.array([1j]), "x", None, object()])
+@pytest.mark.parametrize("bad", [10**400, 1j, np.array([1j]), "x", "0.5", b"0.5",
+                                 np.array(["0.5"]), True, np.array([True]),
+                                 np.array([1], dtype=object), None, object()])
 def test_non_numeric_or_overflowing_action_is_a_value_error(bad) -> None:
     env = HPSQuarterCarEnv()
     env.reset(seed=0)
@@ -580,3 +582,14 @@ def _walk(node):
             yield from _walk(part)
     else:
         yield node
+
+
+def test_an_iso_road_repeating_within_the_episode_warns_once() -> None:
+    env = HPSQuarterCarEnv(duration=30.0)
+    road = {"type": "iso8608", "class": "D", "speed": 10.0, "seed": 1}  # 204.8 m period
+    with pytest.warns(UserWarning, match=r"repeats every 204.8 m \(20.5 s.*duration=30 s"):
+        env.reset(seed=0, options={"road": road})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        env.reset(seed=0, options={"road": road})
+        HPSQuarterCarEnv(duration=30.0).reset(seed=0, options={"road": dict(road, length=400.0)})

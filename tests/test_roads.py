@@ -129,6 +129,35 @@ def test_iso8608_profile_arrays_are_read_only():
         s[0] = 1.0
 
 
+def test_iso8608_length_must_hold_the_longest_wavelength():
+    with pytest.raises(ValueError, match="length=10.*longest wavelength"):
+        roads.ISO8608Road("D", speed=10.0, length=10.0)
+    assert roads.ISO8608Road("D", speed=10.0, length=100.0).period >= 100.0
+
+
+def test_replace_gives_a_fresh_profile():
+    import dataclasses
+
+    a = roads.ISO8608Road("D", speed=10.0, seed=3)
+    t = np.linspace(0, 3, 301)
+    qa = a.height(t)
+    b = dataclasses.replace(a, seed=4)
+    assert not np.array_equal(b.height(t), qa)
+    assert np.array_equal(b.height(t), roads.ISO8608Road("D", speed=10.0, seed=4).height(t))
+
+
+def test_cache_key_of_a_road_without_field_equality_is_the_road_itself():
+    import dataclasses
+
+    @dataclasses.dataclass(frozen=True, eq=False)
+    class Custom(roads.SineRoad):
+        pass
+
+    r = Custom(0.02, 1.0)
+    assert r.cache_key() is r
+    assert Custom(0.02, 1.0).cache_key() is not r.cache_key()
+
+
 def test_cache_key_holds_no_profile_arrays():
     road = roads.ISO8608Road("C", speed=8.0, seed=1)
     road.profile()

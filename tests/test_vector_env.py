@@ -43,8 +43,11 @@ def side_by_side(n: int, steps: int, seed: int, n_threads: int | None = None, **
                 assert np.array_equal(inf["final_obs"][i], so) and inf["_final_obs"][i]
                 assert all(si[key] == inf["final_info"][key][i] for key in si)
                 so, si = e.reset()
+                for key in ("road", "reference_acceleration", "reference_tire_load"):
+                    assert inf["_" + key][i] and inf[key][i] == si[key], (k, i, key)
             else:
                 assert inf["final_obs"][i] is None if "final_obs" in inf else True
+                assert not inf.get("_road", np.zeros(n, bool))[i]
             assert np.array_equal(so, o[i]), (k, i)
             assert all(si[key] == inf[key][i] for key in core.INFO_KEYS), (k, i)
     assert resets > 0, "the comparison must cross an autoreset"

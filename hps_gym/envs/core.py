@@ -432,7 +432,7 @@ class Core:
         self.rps = np.zeros((self.n, 8))
         self.prof = np.zeros((1, 1, 2))
         self.roads: list[Road | None] = [None] * self.n
-        self._warned_unreached = False
+        self._warned: set[str] = set()
         self.road_duration = config.duration + max(config.preview, default=0.0) + 2 * config.dt
         if n_threads is None:
             import numba
@@ -614,7 +614,7 @@ class Core:
         """
         roads = []
         for i, rng in zip(idx, rngs):
-            roads.append(self._check_reachable(sampler.sample(rng)))
+            roads.append(self._check_road(sampler.sample(rng)))
             if self.noise:
                 self.draw_noise(i, rng)
         self.set_roads(idx, roads)
@@ -623,22 +623,32 @@ class Core:
                    np.asarray(idx, dtype=np.int64))
         return roads
 
-    def _check_reachable(self, road: Road) -> Road:
-        """The road; warns (once per batch) if it is a bump the episode never reaches."""
-        from hps_gym.roads import BumpRoad
+    def _check_road(self, road: Road) -> Road:
+        """The road; warns (once per batch and kind) if a bump series is never reached
+        or an ISO profile repeats within the episode."""
+        from hps_gym.roads import BumpRoad, ISO8608Road
 
-        if (isinstance(road, BumpRoad) and road.start >= road.speed * self.config.duration
-                and not self._warned_unreached):
-            self._warned_unreached = True
-            import gymnasium as gym
-
-            gym.logger.warn(
+        duration = self.config.duration
+        if isinstance(road, BumpRoad) and road.start >= road.speed * duration:
+            self._warn_once("bump", (
                 f"half_sine road: the first bump starts at start={road.start:g} m, which "
                 f"speed={road.speed:g} m/s reaches after {road.start / road.speed:.3g} s, not "
-                f"within the episode (duration={self.config.duration:g} s): this episode's "
-                "road is flat. Lower 'start' (or 'start_time'), raise 'speed' or lengthen "
-                "the episode (warned once per env).")
+                f"within the episode (duration={duration:g} s): this episode's road is flat. "
+                "Lower 'start' (or 'start_time'), raise 'speed' or lengthen the episode"))
+        elif isinstance(road, ISO8608Road) and road.period < road.speed * duration:
+            self._warn_once("period", (
+                f"iso8608 road: its profile repeats every {road.period:g} m "
+                f"({road.period / road.speed:.3g} s at speed={road.speed:g} m/s), within the "
+                f"episode (duration={duration:g} s); give a larger 'length' for a road that "
+                "does not repeat"))
         return road
+
+    def _warn_once(self, kind: str, message: str) -> None:
+        if kind not in self._warned:
+            self._warned.add(kind)
+            import gymnasium as gym
+
+            gym.logger.warn(message + " (warned once per env).")
 
     def step_all(self) -> np.ndarray:
         """Step every car (actions already in ``work[:, W_ACT]``); returns obs (n, n_obs).

@@ -319,12 +319,13 @@ class HPSQuarterCarEnv(gym.Env[np.ndarray, Any]):
 
     def _as_float(self, action: Any) -> float:
         try:
-            if np.iscomplexobj(action):
-                raise TypeError("complex")
-            arr = np.asarray(action, dtype=np.float64)
+            arr = np.asarray(action)
+            if arr.dtype.kind not in "fiu":  # no bool, complex, string or object
+                raise TypeError(arr.dtype)
+            arr = arr.astype(np.float64)
         except (TypeError, ValueError, OverflowError):
-            raise ValueError(f"action={action!r} must be a number or an array of one "
-                             "number") from None
+            raise ValueError(f"action={action!r} must be a real number or an array of one "
+                             "real number") from None
         if arr.size != 1:
             raise ValueError(f"action={action!r} must have exactly one element (shape (1,))")
         return float(arr.reshape(-1)[0])

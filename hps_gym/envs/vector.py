@@ -43,9 +43,10 @@ VECTOR_DOC = r"""
     from its own generator.
 
     ``infos`` of ``step``: the per-step keys of the single env, each an array
-    (N,) with an all-True mask ``"_<key>"``. ``reset`` adds the single env's
-    reset keys ``road`` (an object array of mappings), ``reference_acceleration``
-    and ``reference_tire_load``, masked to the cars it reset.
+    (N,) with an all-True mask ``"_<key>"``. ``reset``, and ``step`` when it
+    autoresets cars, add the single env's reset keys ``road`` (an object array
+    of mappings), ``reference_acceleration`` and ``reference_tire_load``, masked
+    to the cars just reset.
 
     Arguments: ``num_envs``, ``n_threads`` (None: numba's thread count),
     ``render_mode`` (``"rgb_array"``: frame of car 0), and every keyword of
@@ -156,6 +157,12 @@ class HPSQuarterCarVectorEnv(VectorEnv):
         obs = obs.reshape(self.num_envs, c.n_obs)
         self._last_obs = obs
         infos = self._infos()
+        self._add_reset_infos(infos, idx, roads)
+        return obs, infos
+
+    def _add_reset_infos(self, infos: dict[str, Any], idx: np.ndarray, roads: list) -> None:
+        """The single env's reset keys (road, reference scales) for the cars idx just reset."""
+        c = self._core
         reset = np.zeros(self.num_envs, dtype=bool)
         reset[idx] = True
         infos["reference_acceleration"] = 1.0 / c.work[:, core.W_INV_AREF]
@@ -165,8 +172,7 @@ class HPSQuarterCarVectorEnv(VectorEnv):
             road_dicts[i] = road.to_dict()
         infos["road"] = road_dicts
         for key in ("reference_acceleration", "reference_tire_load", "road"):
-            infos["_" + key] = reset
-        return obs, infos
+            infos["_" + key] = reset.copy()
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           dict[str, Any]]:
@@ -206,6 +212,7 @@ class HPSQuarterCarVectorEnv(VectorEnv):
             for i, road in zip(idx, roads):
                 self.roads[i] = road
             infos = self._infos()
+            self._add_reset_infos(infos, idx, roads)
             infos["final_obs"], infos["_final_obs"] = final_obs, done
             infos["final_info"], infos["_final_info"] = final_info, done.copy()
         else:
