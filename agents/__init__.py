@@ -10,8 +10,7 @@ Public names are imported lazily, so ``import agents`` is cheap (no torch, no SB
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from hps_gym._lazy import lazy_getattr
 
 __all__ = ["ExportedPolicy", "SB3VecEnvAdapter", "available", "load", "load_config",
            "load_pretrained", "make_sb3_vec_env", "train"]
@@ -28,10 +27,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    raise AttributeError(f"module 'agents' has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)
 
 
 def __dir__() -> list[str]:

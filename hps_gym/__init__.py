@@ -8,7 +8,7 @@ load numba or scipy.
 
 from __future__ import annotations
 
-from typing import Any
+from hps_gym._lazy import lazy_getattr
 
 __version__ = "0.1.0"
 
@@ -45,12 +45,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        import importlib
-
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)
 
 
 register_envs()

@@ -5,7 +5,7 @@ Names are imported lazily so that ``import hps_gym`` (registration) stays cheap.
 
 from __future__ import annotations
 
-from typing import Any
+from hps_gym._lazy import lazy_getattr
 
 __all__ = ["ConfigError", "DEFAULT_ROADS", "EnvConfig", "HPSQuarterCarEnv",
            "HPSQuarterCarVectorEnv", "RoadSampler"]
@@ -20,9 +20,4 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        import importlib
-
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, _LAZY)

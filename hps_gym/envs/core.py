@@ -42,7 +42,7 @@ from hps_gym._numba_cache import bind_caches
 from hps_gym.envs.config import NOISE_SENSORS, EnvConfig
 from hps_gym.params import G, circle_area
 from hps_gym.rewards import REWARD_TERMS, chatter_term, comfort_term, tire_load_term, travel_term
-from hps_gym.roads import Road, road_eval
+from hps_gym.roads import BumpRoad, ISO8608Road, Road, road_eval
 from hps_gym.streaming import check_sos, sos_step_flat
 
 # --- layout ----------------------------------------------------------------------------
@@ -626,8 +626,6 @@ class Core:
     def _check_road(self, road: Road) -> Road:
         """The road; warns (once per batch and kind) if a bump series is never reached
         or an ISO profile repeats within the episode."""
-        from hps_gym.roads import BumpRoad, ISO8608Road
-
         duration = self.config.duration
         if isinstance(road, BumpRoad) and road.start >= road.speed * duration:
             self._warn_once("bump", (
