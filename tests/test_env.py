@@ -116,6 +116,37 @@ def test_spaces_and_observation_names() -> None:
                                           "road_preview_0.5s")
     disc = make(action_type="discrete", discrete_levels=7)
     assert disc.action_space == gym.spaces.Discrete(7)
+    press = make(preview=(0.1,), strut_pressure=True)
+    assert press.observation_names[-2:] == ("road_preview_0.1s", "strut_pressure")
+
+
+@pytest.mark.parametrize("plant, axle, load", [("paper", "front", "full"),
+                                               ("field", "rear", "empty"),
+                                               ("field", "rear", 0.4)])
+def test_strut_pressure_is_the_gas_law_at_the_deflection(plant, axle, load) -> None:
+    env = make(plant=plant, axle=axle, load=load, strut_pressure=True)
+    base = make(plant=plant, axle=axle, load=load)
+    obs, _ = env.reset(seed=4)
+    ref, _ = base.reset(seed=4)
+    strut = params.preset(axle, load, plant=plant).strut
+    assert obs[-1] == pytest.approx(strut.p_static * 1e-6, rel=1e-6)  # at rest: p_0
+    rng = np.random.default_rng(0)
+    seen = []
+    for _ in range(300):
+        a = rng.uniform(-1, 1, 1).astype(np.float32)
+        obs, *_, info = env.step(a)
+        ref, *_ = base.step(a)
+        assert np.array_equal(obs[:-1], ref)  # the other entries do not move
+        v0, vol = strut.v_static, strut.v_static + strut.rod_area * info["deflection"]
+        p_gas = strut.p_static * (v0 / vol) ** strut.polytropic_index
+        assert obs[-1] == pytest.approx(p_gas * 1e-6, rel=1e-5)
+        seen.append(obs[-1])
+    assert np.ptp(seen) > 0.05 * strut.p_static * 1e-6  # it moves with the stroke
+
+
+def test_strut_pressure_must_be_a_bool() -> None:
+    with pytest.raises(ConfigError, match="strut_pressure"):
+        make(strut_pressure="yes")
 
 
 # --- action mapping and valve ------------------------------------------------------------

@@ -81,7 +81,7 @@ def test_bit_identical_with_noise_iso_roads_and_discrete_actions() -> None:
                  road={"type": "iso8608", "class": ["D", "E"], "speed": 10.0})
     staggered = side_by_side(n=3, steps=120, seed=5, duration=0.5, action_type="discrete",
                              observation="full", preview=(0.1,), terminate_on=("lift_off",),
-                             axle="rear", load="empty")
+                             axle="rear", load="empty", strut_pressure=True)
     assert staggered > 0, "lift-off must end some episodes while others run on"
 
 

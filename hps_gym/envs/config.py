@@ -82,6 +82,10 @@ class EnvConfig:
     preview: float | Sequence[float] = ()
     """Road preview: times ahead [s] at which the road height is appended to the
     observation, e.g. ``(0.05, 0.1, 0.2)``; empty = no preview."""
+    strut_pressure: bool = False
+    """Append the strut's gas pressure p = p_0 (V_0 / V)^n [MPa] to the observation
+    (last entry): the pressure transducer a haul truck's payload monitor reads. It
+    carries the static load (p_0 scales with the sprung weight) and is noise-free."""
     velocity_filter_tau: float = 1.0
     """Leak time constant of the body velocity estimate [s] (leaky integration of
     the measured body acceleration)."""
@@ -138,6 +142,8 @@ class EnvConfig:
                      "valve_max_diameter", "stop_hit_load"):
             positive(name, getattr(self, name), error=ConfigError)
         positive("valve_tau", self.valve_tau, allow_zero=True, error=ConfigError)
+        if not isinstance(self.strut_pressure, (bool, np.bool_)):
+            raise ConfigError(f"strut_pressure={self.strut_pressure!r} must be True or False")
         if isinstance(self.substeps, bool) or not isinstance(self.substeps, (int, np.integer)) \
                 or self.substeps < 1:
             raise ConfigError(f"substeps={self.substeps!r} must be a positive integer")
@@ -152,7 +158,8 @@ class EnvConfig:
                 "substeps": int(self.substeps), "preview": _preview(self.preview),
                 "sensor_noise": _noise(self.sensor_noise),
                 "discrete_levels": _levels(self.discrete_levels),
-                "terminate_on": _terminations(self.terminate_on)}
+                "terminate_on": _terminations(self.terminate_on),
+                "strut_pressure": bool(self.strut_pressure)}
 
     def _check_timing(self) -> None:
         """dt, substeps and duration together, and RK4's stability limit on this car."""

@@ -69,7 +69,7 @@ N_OUT = len(OUT_NAMES)
 CFG_HEAD: tuple[str, ...] = (
     "DT", "H", "NSUB", "ALPHA", "MAXDA", "AC", "LOGR", "LAMV", "WC", "WT", "WTIRE", "WCH",
     "WTERM", "ONSET", "TSTOP", "TLIFT", "STOPHIT", "NSTEPS", "FULL", "NPREV", "NOISE", "NBLOCK",
-    "NOBS", "NSOS", "SOS", "PREV", "LOW", "HIGH", "NOISEOFF")
+    "NOBS", "NSOS", "SOS", "PREV", "LOW", "HIGH", "NOISEOFF", "PGAS0", "PGASK")
 """Scalars at the head of ``cfg`` (see :meth:`Core._pack_cfg`); SOS, PREV, LOW and HIGH
 hold the offsets of the variable-length sections that follow the head (the Wk
 sections, the preview times, the observation bounds)."""
@@ -110,6 +110,8 @@ OBS_FULL: tuple[tuple[str, str, float], ...] = (
 """Extra entries of ``observation="full"``."""
 PREVIEW_BOUND = 2.0
 """Bound of each road-preview height [m]."""
+OBS_PRESSURE: tuple[str, str, float] = ("strut_pressure", "MPa", 200.0)
+"""The entry ``strut_pressure=True`` appends (last)."""
 
 
 def observation_table(config: EnvConfig) -> list[tuple[str, str, float]]:
@@ -118,6 +120,8 @@ def observation_table(config: EnvConfig) -> list[tuple[str, str, float]]:
     if config.observation == "full":
         rows += list(OBS_FULL)
     rows += [(f"road_preview_{tau:g}s", "m", PREVIEW_BOUND) for tau in config.preview]
+    if config.strut_pressure:
+        rows.append(OBS_PRESSURE)
     return rows
 
 
@@ -213,6 +217,9 @@ def _observe(cfg, s, t, area, work, kinds, rps, prof, out, obs, i, integrate):
             q, _ = road_eval(kinds[i], rps, i, prof, t[i] + cfg[p0 + m])
             obs[o + j] = _clip(q, cfg[lo + j], cfg[hi + j])
             j += 1
+    if cfg[Cfg.PGASK] > 0.0:
+        p_gas = cfg[Cfg.PGAS0] + cfg[Cfg.PGASK] * out[Out.ELASTIC_FORCE, i]
+        obs[o + j] = _clip(p_gas, cfg[lo + j], cfg[hi + j])
 
 
 @njit(cache=True, inline="always")
@@ -501,6 +508,9 @@ class Core:
             "NSOS": self.sos.shape[0], "SOS": offsets["sos"], "PREV": offsets["prev"],
             "LOW": offsets["low"], "HIGH": offsets["high"],
             "NOISEOFF": Work.FILT + 2 * self.sos.shape[0],
+            # gas pressure [MPa] = p_0 + F_k / A_b (Eq. 4), 0 = not observed
+            "PGAS0": self.car.strut.p_static * 1e-6 if c.strut_pressure else 0.0,
+            "PGASK": 1e-6 / self.car.strut.rod_area if c.strut_pressure else 0.0,
         }
         assert set(values) == set(CFG_HEAD), set(values) ^ set(CFG_HEAD)
         head = np.zeros(C_HEAD)

@@ -104,7 +104,10 @@ ENV_DOC = r"""
     | 11 | road rate dq/dt | m/s | 50 |
 
     ``preview=(tau_1, ...)`` appends the road height q(t + tau_k) [m] (bound 2
-    m) for each preview time tau_k [s].
+    m) for each preview time tau_k [s]. ``strut_pressure=True`` appends, last,
+    the strut's gas pressure p = p_0 (V_0 / V)^n [MPa] (bound 200 MPa): the
+    transducer a haul truck's payload monitor reads, so a policy can see the load
+    (p_0 is 2.1-10.8 MPa from empty to full; noise-free).
 
     Why the bounds hold: the stroke is 0.15 m to the bump stop and 0.10 m to the
     rebound stop, and the stiff stops (10 MN/m) keep the deflection within a few
@@ -187,7 +190,7 @@ ENV_DOC = r"""
     ``gym.make("HPSQuarterCar-v0", **kwargs)``: every field of
     :class:`hps_gym.envs.config.EnvConfig` (``axle``, ``load``, ``gas``, ``plant``,
     ``car_overrides``, ``road``, ``dt``, ``substeps``, ``duration``, ``reward``,
-    ``observation``, ``preview``, ``velocity_filter_tau``, ``sensor_noise``,
+    ``observation``, ``preview``, ``strut_pressure``, ``velocity_filter_tau``, ``sensor_noise``,
     ``action_type``, ``discrete_levels``, ``valve_min_diameter``,
     ``valve_max_diameter``, ``valve_tau``, ``valve_rate``, ``terminate_on``,
     ``stop_hit_load``), or ``config=EnvConfig(...)`` / a mapping; plus
@@ -196,7 +199,8 @@ ENV_DOC = r"""
 
     ## Version History
 
-    * v0: initial version.
+    * v0: initial version (``plant``, ``strut_pressure`` added as keywords
+      whose defaults keep the original env).
 """
 
 
