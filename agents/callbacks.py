@@ -52,7 +52,8 @@ low-frequency sines (near the body resonance) were added in the second iteration
 first showed that without them validation could not see stop contacts there."""
 
 CURVE_FIELDS = ("timesteps", "wall_time_s", "train_episode_reward", "val_reward",
-                "val_wk_ratio", "val_tire_ratio", "val_stop_time_s", "steps_per_s")
+                "val_wk_ratio", "val_tire_ratio", "val_stop_time_s", "steps_per_s",
+                "val_objective")
 """Columns of the run's ``curves.csv``."""
 
 
@@ -80,16 +81,44 @@ def save_replay_buffer_atomic(model: Any, path: str | Path) -> None:
 # --- validation rollouts --------------------------------------------------------------
 
 
-def validation_scenarios(variants: list[dict[str, Any]], which: str = "validation"
-                         ) -> list[dict[str, Any]]:
-    """Env keywords of each validation episode: every road on every env variant.
+OBSERVATION_KEYS = ("observation", "preview", "strut_pressure", "velocity_filter_tau",
+                    "action_type", "discrete_levels")
+"""Env keywords that set what a policy observes and commands: the only ones the
+``"suite"`` validation takes from the training config."""
+
+
+def validation_scenarios(variants: list[dict[str, Any]], which: str = "validation",
+                         env_kwargs: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    """Env keywords of each validation episode.
 
     Args:
         variants: The env keyword sets trained on (``config.variant_kwargs``).
-        which: ``"validation"`` (all roads) or ``"validation_small"`` (three, for tests).
+        which: ``"validation"`` (every road of :data:`VALIDATION_ROADS` on every variant),
+            ``"validation_small"`` (three of them, for tests) or ``"suite"``: the
+            benchmark's validation split (:func:`hps_gym.analysis.suite.validation_scenarios`:
+            both plants, each strut and load, with the benchmark's default reward and
+            plant parameters; only the :data:`OBSERVATION_KEYS` of ``env_kwargs`` are kept).
+        env_kwargs: The config's common env keywords (for ``"suite"``).
     """
+    if which == "suite":
+        return suite_scenarios(env_kwargs or {})
     roads = VALIDATION_ROADS if which == "validation" else VALIDATION_ROADS[::4]
     return [{**kw, "road": dict(road)} for kw in variants for road in roads]
+
+
+def suite_scenarios(env_kwargs: dict[str, Any], plants: Sequence[str] = ("paper", "field"),
+                    seeds: int = 2) -> list[dict[str, Any]]:
+    """The benchmark's validation split as env keywords (one mapping per episode)."""
+    from hps_gym.analysis.suite import validation_scenarios as suite_validation
+
+    obs = {k: v for k, v in env_kwargs.items() if k in OBSERVATION_KEYS}
+    return [{**obs, "plant": plant, "axle": s.axle, "load": s.load, "duration": s.duration,
+             "road": dict(s.road)} for plant in plants for s in suite_validation(seeds)]
+
+
+def objective_score(reward: np.ndarray, passive: np.ndarray) -> np.ndarray:
+    """The benchmark's primary score per episode: 100 (R - R_passive) / |R_passive| [%]."""
+    return 100.0 * (np.asarray(reward) - passive) / np.abs(passive)
 
 
 def rollout_metrics(scenarios: list[dict[str, Any]], act: Callable[[np.ndarray], np.ndarray],
@@ -158,7 +187,7 @@ class TrainingCallback(BaseCallback):
             atomically into ``run_dir/<kind>/``; ``kind`` is ``"checkpoint"`` or ``"best"``.
         wall_offset: Wall time [s] already spent (resumed runs).
         deterministic: Deterministic actions in validation.
-        best_reward: The best validation return so far (resumed runs).
+        best_reward: The best validation objective so far (resumed runs).
         on_validation: Functions called with a copy of each validation row (the
             curves.csv row), after the best model is kept; an exception they raise
             (e.g. ``optuna.TrialPruned``) stops the training.
@@ -221,7 +250,8 @@ class TrainingCallback(BaseCallback):
         return action
 
     def evaluate(self) -> dict[str, float]:
-        """Validate, log a curve row, and keep the best model (by mean validation return)."""
+        """Validate, log a curve row, and keep the best model (by the mean validation
+        objective: :func:`objective_score` against the passive strut, per episode)."""
         assert self.passive is not None
         m = rollout_metrics(self.scenarios, self.act)
         p = self.passive
@@ -235,12 +265,14 @@ class TrainingCallback(BaseCallback):
             "val_stop_time_s": float(np.mean(m["stop_time"])),
             "steps_per_s": round((self.num_timesteps - self._step0)
                                  / max(1e-9, time.perf_counter() - self._t0), 1),
+            "val_objective": float(np.mean(objective_score(m["reward"], p["reward"]))),
         }
         append_curve(self.run_dir / "curves.csv", row)
-        for key in ("val_reward", "val_wk_ratio", "val_tire_ratio", "val_stop_time_s"):
+        for key in ("val_reward", "val_wk_ratio", "val_tire_ratio", "val_stop_time_s",
+                    "val_objective"):
             self.logger.record(f"validation/{key[4:]}", row[key])
-        if row["val_reward"] > self.best_reward:
-            self.best_reward = row["val_reward"]
+        if row["val_objective"] > self.best_reward:
+            self.best_reward = row["val_objective"]
             self.save_checkpoint("best")
         for hook in self.on_validation:
             hook(dict(row))
@@ -274,7 +306,7 @@ def read_curves(path: Path) -> list[dict[str, Any]]:
 
 def plot_curves(runs: dict[str, list[dict[str, Any]]], path: str | Path,
                 title: str = "") -> None:
-    """Validation return and Wk ratio vs steps and vs wall time, one line per run.
+    """Validation objective and Wk ratio vs steps and vs wall time, one line per run.
 
     Args:
         runs: Label -> curve rows (as read by :func:`read_curves`).
@@ -292,14 +324,14 @@ def plot_curves(runs: dict[str, list[dict[str, Any]]], path: str | Path,
             continue
         x_steps = np.array([float(r["timesteps"]) for r in rows])
         x_wall = np.array([float(r["wall_time_s"]) for r in rows]) / 60.0
-        for col, key in enumerate(("val_reward", "val_wk_ratio")):
-            y = np.array([float(r[key]) for r in rows])
+        for col, key in enumerate(("val_objective", "val_wk_ratio")):
+            y = np.array([float(r.get(key) or "nan") for r in rows])
             axes[col, 0].plot(x_steps, y, label=label)
             axes[col, 1].plot(x_wall, y, label=label)
     for ax in axes[1]:
         ax.axhline(1.0, color="k", lw=0.8, ls="--")
         ax.axhline(0.8, color="g", lw=0.8, ls=":")
-    labels = ("validation return", "Wk RMS / passive")
+    labels = ("validation objective [% vs passive]", "Wk RMS / passive")
     for row, ylabel in enumerate(labels):
         axes[row, 0].set_ylabel(ylabel)
         axes[row, 0].set_xlabel("environment steps")

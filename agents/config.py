@@ -104,6 +104,20 @@ NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma",
 
 EVAL_KEYS = ("freq", "n_episodes_per_scenario", "deterministic", "scenarios")
 
+EVAL_SCENARIOS = ("validation", "validation_small", "suite")
+"""Validation sets (:func:`agents.callbacks.validation_scenarios`)."""
+
+RANDOMIZE_KEYS = ("n_plants", "seed", "plant", "axle", "load", "tire_stiffness", "gas_volume",
+                  "valve_tau")
+"""Keys of ``randomize``: how many plants to draw, their seed, and a distribution per
+parameter (:func:`randomized_variants`)."""
+RANDOMIZE_DEFAULTS: dict[str, Any] = {
+    "n_plants": 32, "seed": None, "plant": ["paper", "field"], "axle": ["front", "rear"],
+    "load": {"uniform": [0.0, 1.0]}, "tire_stiffness": {"uniform": [0.7, 1.3]},
+    "gas_volume": {"uniform": [0.85, 1.15]}, "valve_tau": {"uniform": [0.005, 0.03]},
+}
+"""The defaults of ``randomize`` (docs/agents.md gives the reason for each range)."""
+
 VEC_ENVS = ("batched", "dummy")
 
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
@@ -133,6 +147,11 @@ class TrainConfig:
     env_variants: list[dict[str, Any]] = field(default_factory=list)
     """Optional list of env keyword sets (e.g. axle and load) merged over ``env_kwargs``;
     the parallel envs are split evenly between them. Empty: one variant."""
+    randomize: dict[str, Any] = field(default_factory=dict)
+    """Domain randomisation (:data:`RANDOMIZE_KEYS`): ``n_plants`` plants drawn once per
+    run (seed ``randomize.seed``, default the run's seed) from the given distributions,
+    each an env variant with ``n_envs / n_plants`` cars. Empty: off. Excludes
+    ``env_variants``."""
     policy: str = "MlpPolicy"
     """SB3 policy name (only ``MlpPolicy``: the observation is a flat Box)."""
     policy_kwargs: dict[str, Any] = field(default_factory=dict)
@@ -392,6 +411,7 @@ def validate(entry: Mapping[str, Any]) -> TrainConfig:
     cfg.normalize = _check_normalize(cfg.normalize)
     cfg.env_kwargs = _mapping("env_kwargs", cfg.env_kwargs)
     cfg.env_variants = _check_variants(cfg.env_variants, cfg.n_envs)
+    cfg.randomize = _check_randomize(cfg.randomize, cfg)
     _check_env_kwargs(cfg)
     cfg.eval = _check_eval(_mapping("eval", cfg.eval))
     cfg.policy_kwargs = _check_policy_kwargs(algo, _mapping("policy_kwargs", cfg.policy_kwargs))
@@ -426,12 +446,115 @@ def _check_variants(value: Any, n_envs: int) -> list[dict[str, Any]]:
     return [dict(v) for v in value]
 
 
+def _check_distribution(key: str, value: Any) -> None:
+    """A fixed value, a list (uniform choice) or ``{uniform|loguniform: [lo, hi]}``."""
+    if isinstance(value, list):
+        if not value:
+            raise ConfigError(f"randomize.{key}=[] must list at least one value")
+        return
+    if isinstance(value, Mapping):
+        if len(value) != 1 or next(iter(value)) not in ("uniform", "loguniform"):
+            raise ConfigError(f"randomize.{key}={dict(value)!r}: a distribution is "
+                              "{uniform: [lo, hi]} or {loguniform: [lo, hi]}")
+        (kind, bounds), = value.items()
+        ok = isinstance(bounds, list) and len(bounds) == 2 and all(
+            isinstance(b, (int, float)) and not isinstance(b, bool) and math.isfinite(b)
+            for b in bounds)
+        if not ok or bounds[0] > bounds[1] or (kind == "loguniform" and bounds[0] <= 0):
+            raise ConfigError(f"randomize.{key}.{kind}={bounds!r} must be [lo, hi] with "
+                              f"lo <= hi{' and lo > 0' if kind == 'loguniform' else ''}")
+
+
+def _check_randomize(value: Any, cfg: TrainConfig) -> dict[str, Any]:
+    if not value:
+        return {}
+    spec = _mapping("randomize", value)
+    unknown = sorted(set(spec) - set(RANDOMIZE_KEYS))
+    if unknown:
+        raise ConfigError(f"unknown randomize key(s) {unknown}; valid: {list(RANDOMIZE_KEYS)}")
+    if cfg.env_variants:
+        raise ConfigError("randomize and env_variants exclude each other: randomize draws "
+                          "the variants")
+    out = {**copy.deepcopy(RANDOMIZE_DEFAULTS), **spec}
+    out["n_plants"] = _int("randomize.n_plants", out["n_plants"], 1)
+    if cfg.n_envs % out["n_plants"]:
+        raise ConfigError(f"n_envs={cfg.n_envs} must be a multiple of "
+                          f"randomize.n_plants={out['n_plants']}")
+    if out["seed"] is not None:
+        out["seed"] = _int("randomize.seed", out["seed"], 0)
+    for key in RANDOMIZE_KEYS[2:]:
+        _check_distribution(key, out[key])
+    from hps_gym import params
+
+    for key, options in (("plant", params.PLANTS), ("axle", params.AXLES)):
+        values = out[key] if isinstance(out[key], list) else [out[key]]
+        bad = [v for v in values if v not in options]
+        if bad or isinstance(out[key], Mapping):
+            raise ConfigError(f"randomize.{key}={out[key]!r}: choose from {list(options)}")
+    for key, lo, hi in (("load", 0.0, 1.0), ("tire_stiffness", 0.0, math.inf),
+                        ("gas_volume", 0.0, math.inf), ("valve_tau", 0.0, math.inf)):
+        value = out[key]
+        values = value if isinstance(value, list) else list(value.values())[0] \
+            if isinstance(value, Mapping) else [value]
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and
+                   (lo <= v <= hi if key in ("load", "valve_tau") else lo < v < hi)
+                   for v in values):
+            raise ConfigError(f"randomize.{key}={value!r} must lie in "
+                              f"{'[0, 1]' if key == 'load' else '(0, inf)'}")
+    return out
+
+
+def _draw(rng: Any, value: Any) -> Any:
+    if isinstance(value, list):
+        return value[int(rng.integers(len(value)))]
+    if isinstance(value, Mapping):
+        (kind, (lo, hi)), = value.items()
+        if kind == "loguniform":
+            return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+        return float(rng.uniform(lo, hi))
+    return value
+
+
+def randomized_variants(spec: Mapping[str, Any], seed: int) -> list[dict[str, Any]]:
+    """The env keywords of the plants a ``randomize`` spec draws.
+
+    Each plant draws, in this order: ``plant``, ``axle``, ``load`` (payload fraction),
+    ``tire_stiffness`` and ``gas_volume`` (factors on the preset's k_t and V_0, passed
+    as ``car_overrides``), and ``valve_tau`` [s].
+
+    Args:
+        spec: A validated ``randomize`` mapping.
+        seed: The seed used when ``spec["seed"]`` is None (the run's seed).
+
+    Returns:
+        ``spec["n_plants"]`` env keyword mappings (rounded to 4 significant digits).
+    """
+    import numpy as np
+
+    from hps_gym import params
+
+    rng = np.random.default_rng(seed if spec.get("seed") is None else spec["seed"])
+    out = []
+    for _ in range(spec["n_plants"]):
+        plant, axle = _draw(rng, spec["plant"]), _draw(rng, spec["axle"])
+        load = round(float(_draw(rng, spec["load"])), 4)
+        kt, gv = _draw(rng, spec["tire_stiffness"]), _draw(rng, spec["gas_volume"])
+        tau = float(f"{_draw(rng, spec['valve_tau']):.4g}")
+        car = params.preset(axle, load, plant=plant)
+        overrides = {"tire_stiffness": float(f"{car.tire_stiffness * kt:.4g}"),
+                     "v_static": float(f"{car.strut.v_static * gv:.4g}")}
+        out.append({"plant": plant, "axle": axle, "load": load, "car_overrides": overrides,
+                    "valve_tau": tau})
+    return out
+
+
 def _check_env_kwargs(cfg: TrainConfig) -> None:
     """Validate every env variant with the env's own config class."""
     from hps_gym.envs.config import EnvConfig
 
     for k, kwargs in enumerate(variant_kwargs(cfg)):
-        where = "env_kwargs" if not cfg.env_variants else f"env_kwargs + env_variants[{k}]"
+        where = "env_kwargs" if not (cfg.env_variants or cfg.randomize) else \
+            f"env_kwargs + {'randomize plant' if cfg.randomize else 'env_variants'}[{k}]"
         try:
             EnvConfig.coerce(kwargs)
         except ValueError as err:
@@ -439,10 +562,13 @@ def _check_env_kwargs(cfg: TrainConfig) -> None:
 
 
 def variant_kwargs(cfg: TrainConfig) -> list[dict[str, Any]]:
-    """The env keywords of each variant (``env_kwargs`` merged with each ``env_variants``)."""
-    if not cfg.env_variants:
+    """The env keywords of each variant (``env_kwargs`` merged with each ``env_variants``,
+    or with each plant that ``randomize`` draws)."""
+    variants = randomized_variants(cfg.randomize, cfg.seed) if cfg.randomize \
+        else cfg.env_variants
+    if not variants:
         return [copy.deepcopy(cfg.env_kwargs)]
-    return [{**copy.deepcopy(cfg.env_kwargs), **copy.deepcopy(v)} for v in cfg.env_variants]
+    return [{**copy.deepcopy(cfg.env_kwargs), **copy.deepcopy(v)} for v in variants]
 
 
 def _check_eval(spec: dict[str, Any]) -> dict[str, Any]:
@@ -457,9 +583,9 @@ def _check_eval(spec: dict[str, Any]) -> dict[str, Any]:
                                           out["n_episodes_per_scenario"], 1)
     if not isinstance(out["deterministic"], bool):
         raise ConfigError(f"eval.deterministic={out['deterministic']!r} must be true or false")
-    if out["scenarios"] not in ("validation", "validation_small"):
-        raise ConfigError(f"eval.scenarios={out['scenarios']!r} must be 'validation' or "
-                          "'validation_small'")
+    if out["scenarios"] not in EVAL_SCENARIOS:
+        raise ConfigError(f"eval.scenarios={out['scenarios']!r} is not one of "
+                          f"{list(EVAL_SCENARIOS)}")
     return out
 
 

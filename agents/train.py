@@ -166,7 +166,7 @@ class Checkpointer:
         cb = self.callback
         state = {"num_timesteps": n, "files": files,
                  "wall_time_s": cb.wall_time if cb is not None else 0.0,
-                 "best_reward": cb.best_reward if cb is not None else None}
+                 "best_objective": cb.best_reward if cb is not None else None}
         _write_text(folder / "state.json", json.dumps(state, indent=1))
         keep = set(files.values()) | {"state.json"}
         for f in folder.iterdir():
@@ -277,7 +277,8 @@ def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool 
         state = read_state(run_dir / "checkpoint")
         done0, wall0 = int(state["num_timesteps"]), float(state["wall_time_s"])
         truncate_curves(run_dir / "curves.csv", done0)
-        best0 = -math.inf if state.get("best_reward") is None else float(state["best_reward"])
+        best = state.get("best_objective")
+        best0 = -math.inf if best is None else float(best)
         venv = make_vec_env(cfg, seed=cfg.seed + done0)
         model, _ = load_saved(run_dir / "checkpoint", cfg, venv)
     else:
@@ -286,7 +287,7 @@ def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool 
         model = build_model(cfg, venv, seed=cfg.seed)
     model.set_logger(_logger(run_dir, cfg))
     ckpt.model = model
-    scenarios = validation_scenarios(variant_kwargs(cfg), cfg.eval["scenarios"])
+    scenarios = validation_scenarios(variant_kwargs(cfg), cfg.eval["scenarios"], cfg.env_kwargs)
     callback = TrainingCallback(run_dir, scenarios, cfg.eval["freq"], cfg.checkpoint_freq, ckpt,
                                 wall_offset=wall0, deterministic=cfg.eval["deterministic"],
                                 best_reward=best0, on_validation=callbacks)
@@ -320,7 +321,7 @@ def finish(run_dir: Path, cfg: TrainConfig, model: Any, callback: Any,
     plot_curves({label: rows}, run_dir / "curves.png", title=label)
     best_dir = run_dir / "best" if (run_dir / "best" / "state.json").exists() else None
     best_model, best_norm = load_saved(best_dir, cfg) if best_dir else (model, venv)
-    best_row = max(rows, key=lambda r: float(r["val_reward"])) if rows else {}
+    best_row = max(rows, key=_objective) if rows else {}
     summary = {
         "algo": cfg.algo, "seed": cfg.seed, "num_timesteps": int(model.num_timesteps),
         "wall_time_s": round(callback.wall_time, 1),
@@ -340,12 +341,20 @@ def finish(run_dir: Path, cfg: TrainConfig, model: Any, callback: Any,
     return summary
 
 
+def _objective(row: dict[str, Any]) -> float:
+    """A curve row's validation objective (the best model's criterion)."""
+    value = row.get("val_objective")
+    return float(value) if value not in (None, "") else -math.inf
+
+
 def shipped_env_kwargs(cfg: TrainConfig) -> dict[str, Any]:
     """Env keywords an exported agent runs with: the common ``env_kwargs`` minus the road
     (and minus the variant keys, e.g. axle and load, that it was trained across), always
     naming the plant it was trained on."""
     kw = dict(cfg.env_kwargs)
     kw.pop("road", None)
+    if cfg.randomize:  # trained across drawn plants: it names none of them
+        return kw
     if len(cfg.env_variants) == 1:
         kw.update(cfg.env_variants[0])
     plants = {v.get("plant", kw.get("plant", "paper")) for v in cfg.env_variants or [{}]}

@@ -1,0 +1,157 @@
+"""Time to quality of training runs: validation objective against wall time, and the bar.
+
+The bar is the tuned classical laws' score on the same validation split that the
+runs validate on (``eval.scenarios: suite``: :func:`hps_gym.analysis.suite.validation_scenarios`
+on both plants, the benchmark reward): the objective score of
+:func:`agents.callbacks.objective_score` (100 (R - R_passive) / |R_passive| per
+episode), averaged over the episodes of both plants, as the runs' ``val_objective``.
+"Best classical" is, on each plant, the law with the highest validation score there
+(the strictest reading), averaged over the two plants with equal weight.
+
+For each run folder (``curves.csv``) it reports the first wall time at which
+``val_objective`` passes the bar, and it plots the objective against wall time per
+algorithm, with the bar.
+
+Usage::
+
+    python scripts/time_to_quality.py --runs /work/runs/v2-* --out docs/agents/v2
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+PLANTS = ("paper", "field")
+BAR_NAME = "laws.json"
+
+
+def law_scores(seeds: int = 2) -> dict[str, dict[str, float]]:
+    """Validation score of the passive strut, the best fixed opening and every tuned law:
+    plant -> controller -> mean objective score over that plant's validation episodes."""
+    from agents.callbacks import objective_score
+    from hps_gym.analysis import evaluate, rollout, suite
+
+    scenarios = suite.validation_scenarios(seeds)
+    out: dict[str, dict[str, float]] = {}
+    for plant in PLANTS:
+        pols = evaluate.classical_policies(plant, extras=False)
+        rows = rollout.run(pols, scenarios, plant, replay=False, progress=False)
+        passive = {(r["case"], r["seed"]): r["return"] for r in rows
+                   if r["controller"] == "passive"}
+        by: dict[str, list[float]] = {}
+        for r in rows:
+            p = passive[(r["case"], r["seed"])]
+            by.setdefault(r["controller"], []).append(
+                float(objective_score(np.array([r["return"]]), np.array([p]))[0]))
+        out[plant] = {k: float(np.mean(v)) for k, v in by.items()}
+    return out
+
+
+def bars(scores: dict[str, dict[str, float]]) -> dict[str, Any]:
+    """The best law per plant and the two bars (mean over the plants)."""
+    best = {p: max((k for k in s if k not in ("passive", "best_passive")), key=s.get)
+            for p, s in scores.items()}
+    every = {}
+    laws = set.intersection(*(set(s) for s in scores.values())) - {"passive"}
+    for k in sorted(laws):
+        every[k] = float(np.mean([scores[p][k] for p in scores]))
+    return {"best_law": best,
+            "best_classical": float(np.mean([scores[p][best[p]] for p in scores])),
+            "every": every}
+
+
+def read_run(run: Path) -> dict[str, Any]:
+    """A run's curve (wall time [s], steps, objective) and its algorithm and seed."""
+    import yaml
+
+    with open(run / "curves.csv", newline="", encoding="utf-8") as fh:
+        rows = [r for r in csv.DictReader(fh) if r.get("val_objective") not in (None, "")]
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    entry = next(iter(cfg.values())) if "algo" not in cfg else cfg
+    return {"name": run.name, "algo": entry["algo"], "seed": entry["seed"],
+            "wall": np.array([float(r["wall_time_s"]) for r in rows]),
+            "steps": np.array([float(r["timesteps"]) for r in rows]),
+            "objective": np.array([float(r["val_objective"]) for r in rows])}
+
+
+def time_to(curve: dict[str, Any], bar: float) -> tuple[float, float]:
+    """(wall time [s], steps) of the first validation above ``bar``; NaN if never."""
+    above = np.flatnonzero(curve["objective"] > bar)
+    if not above.size:
+        return math.nan, math.nan
+    k = int(above[0])
+    return float(curve["wall"][k]), float(curve["steps"][k])
+
+
+def plot(curves: Sequence[dict[str, Any]], bar: dict[str, Any], path: Path) -> None:
+    """Validation objective against wall time, one panel per algorithm."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from hps_gym.files import atomic_write
+
+    algos = sorted({c["algo"] for c in curves})
+    fig, axes = plt.subplots(1, len(algos), figsize=(5 * len(algos), 4), squeeze=False,
+                             constrained_layout=True, sharey=True)
+    for ax, algo in zip(axes[0], algos):
+        for c in curves:
+            if c["algo"] == algo:
+                ax.plot(c["wall"] / 60.0, c["objective"], marker=".", label=f"seed {c['seed']}")
+        ax.axhline(bar["best_classical"], color="k", ls="--", lw=1,
+                   label=f"best classical ({bar['best_classical']:+.1f})")
+        ax.axhline(0.0, color="grey", lw=0.8)
+        ax.set_title(algo.upper())
+        ax.set_xlabel("training wall time [min]")
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("validation objective [% vs passive]")
+    with atomic_write(path) as fh:
+        fig.savefig(fh, format="png", dpi=110)
+    plt.close(fig)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--runs", nargs="*", type=Path, default=[], help="training run folders")
+    ap.add_argument("--out", type=Path, required=True, help="output folder")
+    ap.add_argument("--laws", type=Path, default=None,
+                    help=f"a {BAR_NAME} written before (default: compute and write it)")
+    args = ap.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    from hps_gym.files import atomic_write
+
+    if args.laws is not None:
+        scores = json.loads(args.laws.read_text())["scores"]
+    else:
+        scores = law_scores()
+    bar = bars(scores)
+    with atomic_write(args.out / BAR_NAME, "w") as fh:
+        json.dump({"scores": scores, **bar}, fh, indent=1)
+    print(json.dumps(bar, indent=1))
+    curves = [read_run(r) for r in args.runs if (r / "curves.csv").exists()]
+    for c in curves:
+        t, n = time_to(c, bar["best_classical"])
+        best = int(np.argmax(c["objective"])) if c["objective"].size else -1
+        print(f"{c['name']}: best {c['objective'][best]:+.2f} at {c['wall'][best] / 60:.1f} min;"
+              f" passes best classical at {t / 60:.1f} min ({n:.0f} steps)")
+    if curves:
+        plot(curves, bar, args.out / "time_to_quality.png")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,111 @@
+"""Agents v2 training pieces: randomised plants, the suite validation, the objective score."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from agents.config import ConfigError, load_config, randomized_variants, variant_kwargs
+from hps_gym import params
+
+
+def _entry(**changes):
+    entry = {"algo": "td3", "n_timesteps": 100, "n_envs": 8, "randomize": {"n_plants": 4}}
+    entry.update(changes)
+    return entry
+
+
+def test_randomize_draws_plants_within_the_stated_ranges():
+    spec = load_config(data=_entry(n_envs=64, randomize={"n_plants": 64})).randomize
+    variants = randomized_variants(spec, seed=3)
+    assert len(variants) == 64
+    assert {v["plant"] for v in variants} == {"paper", "field"}
+    assert {v["axle"] for v in variants} == {"front", "rear"}
+    for v in variants:
+        car = params.preset(v["axle"], v["load"], plant=v["plant"])
+        kt = v["car_overrides"]["tire_stiffness"] / car.tire_stiffness
+        gv = v["car_overrides"]["v_static"] / car.strut.v_static
+        assert 0.0 <= v["load"] <= 1.0
+        assert 0.7 - 1e-3 <= kt <= 1.3 + 1e-3 and 0.85 - 1e-3 <= gv <= 1.15 + 1e-3
+        assert 0.005 <= v["valve_tau"] <= 0.03
+    loads = [v["load"] for v in variants]
+    assert np.ptp(loads) > 0.8  # spread over the payload range, not one value
+    assert randomized_variants(spec, seed=3) == variants  # the run's seed fixes the draw
+    assert randomized_variants(spec, seed=4) != variants
+
+
+def test_randomize_seed_key_overrides_the_run_seed_and_fixed_values_stay_fixed():
+    spec = load_config(data=_entry(randomize={"n_plants": 4, "seed": 11, "plant": "field",
+                                              "axle": ["rear"], "valve_tau": 0.02})).randomize
+    a, b = randomized_variants(spec, seed=0), randomized_variants(spec, seed=99)
+    assert a == b
+    assert all(v["plant"] == "field" and v["axle"] == "rear" and v["valve_tau"] == 0.02
+               for v in a)
+
+
+def test_randomized_variants_build_the_training_env():
+    from agents.build import make_vec_env
+
+    cfg = load_config(data=_entry(env_kwargs={"strut_pressure": True}))
+    kw = variant_kwargs(cfg)
+    assert len(kw) == 4 and all(k["strut_pressure"] for k in kw)
+    venv = make_vec_env(cfg, seed=0)
+    assert venv.num_envs == 8
+    parts = venv.venv.venvs
+    stiff = [p.env.car.tire_stiffness for p in parts]
+    assert stiff == [k["car_overrides"]["tire_stiffness"] for k in kw]
+    obs = venv.reset()
+    assert obs.shape == (8, 7)
+
+
+@pytest.mark.parametrize("randomize, key", [
+    ({"n_plant": 4}, "n_plant"),
+    ({"n_plants": 3}, "n_plants"),  # 8 cars are not a multiple of 3
+    ({"load": {"uniform": [0.5, 0.1]}}, "load"),
+    ({"gas_volume": {"normal": [1, 0.1]}}, "gas_volume"),
+    ({"tire_stiffness": {"loguniform": [0.0, 1.0]}}, "tire_stiffness"),
+    ({"plant": []}, "plant"),
+    ({"plant": ["paper", "mars"]}, "plant"),  # the env's own validation names it
+])
+def test_bad_randomize_specs_are_errors_naming_the_key(randomize, key):
+    with pytest.raises(ConfigError, match=key):
+        load_config(data=_entry(randomize={"n_plants": 4, **randomize}))
+
+
+def test_randomize_and_env_variants_exclude_each_other():
+    with pytest.raises(ConfigError, match="env_variants"):
+        load_config(data=_entry(env_variants=[{"axle": "front"}, {"axle": "rear"}]))
+
+
+def test_suite_validation_keeps_only_what_the_policy_observes():
+    from agents.callbacks import validation_scenarios
+    from hps_gym.analysis.suite import validation_scenarios as suite_validation
+
+    kw = {"observation": "sensors", "strut_pressure": True, "reward": {"travel": 10.0},
+          "plant": "paper", "valve_tau": 0.03, "road": {"type": "sine"}}
+    sc = validation_scenarios([], "suite", kw)
+    n = len(suite_validation(2))
+    assert len(sc) == 2 * n
+    assert [s["plant"] for s in sc] == ["paper"] * n + ["field"] * n
+    for s in sc:
+        assert s["strut_pressure"] is True and "reward" not in s and "valve_tau" not in s
+    assert [s["road"] for s in sc[:n]] == [dict(s.road) for s in suite_validation(2)]
+
+
+def test_objective_score_is_the_benchmarks_percentage():
+    from agents.callbacks import objective_score
+
+    got = objective_score(np.array([-50.0, -300.0, -450.0]), np.array([-100.0, -300.0, -300.0]))
+    assert np.allclose(got, [50.0, 0.0, -50.0])
+
+
+def test_a_randomized_agent_names_no_plant():
+    from agents.train import shipped_env_kwargs
+
+    cfg = load_config("v2/td3")
+    kw = shipped_env_kwargs(cfg)
+    assert "plant" not in kw and "road" not in kw and kw["strut_pressure"] is True
+    assert cfg.eval["scenarios"] == "suite" and "reward" not in cfg.env_kwargs
+    assert math.isclose(cfg.n_envs / cfg.randomize["n_plants"], 2)
