@@ -1,5 +1,5 @@
 # TD3 for the benchmark objective (the env's default reward) on randomised plants
-# (rl-baselines3-zoo style; docs/agents.md, "Agents v2").
+# (rl-baselines3-zoo style; docs/agents-v2.md).
 # One policy for both plants, both struts and any payload: 32 plants drawn per run
 # (randomize: plant, axle, payload, tire stiffness, gas volume, valve lag), 2 cars each.
 # Observes the truck's sensors plus the strut gas pressure (the payload monitor's

@@ -168,14 +168,27 @@ def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = Non
             name = Path(spec).name or spec
             kwargs = dict(getattr(obj, "env_kwargs", None) or {})
             trained = kwargs.pop("reward", None)
-            knows = (f"sensors only; one policy for every axle and payload; trained on the "
-                     f"{kwargs.pop('plant', 'paper')} plant")
+            knows = _agent_knows(kwargs, getattr(obj, "meta", None) or {})
             if trained:
                 knows += f"; trained for another reward ({_short(trained)})"
             return Policy(f"agent:{name}", f"agent {name}", lambda env, o=obj: o,
                           env_kwargs=kwargs, knows=knows, kind="agent")
     _note(f"agent {spec!r} could not be loaded ({'; '.join(errors)}); skipping")
     return None
+
+
+def _agent_knows(kwargs: dict[str, Any], meta: Mapping[str, Any]) -> str:
+    """What an agent observes and what it was trained on (pops ``plant`` from kwargs)."""
+    sees = "sensors only" if kwargs.get("observation", "sensors") == "sensors" else "full state"
+    if kwargs.get("strut_pressure"):
+        sees = "sensors and strut pressure"
+    if kwargs.get("preview"):
+        sees += " and road preview"
+    plant = kwargs.pop("plant", "paper")
+    if (meta.get("config") or {}).get("randomize"):
+        return f"{sees}; one policy for both plants, every axle and payload; " \
+            "trained on randomised plants"
+    return f"{sees}; one policy for every axle and payload; trained on the {plant} plant"
 
 
 def _short(reward: Mapping[str, Any]) -> str:
