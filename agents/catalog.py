@@ -23,11 +23,14 @@ def _agent_line(name: str) -> str:
         return f"unreadable agent.yml ({err})"
     training = meta.get("training") or {}
     steps = training.get("num_timesteps")
+    best = training.get("best") or {}
     wk = (training.get("final") or {}).get("val_wk_ratio")
     parts = [str(meta.get("algo", "?")).upper(), f"seed {meta.get('seed', '?')}"]
     if steps:
         parts.append(f"{steps:,} steps")
-    if wk is not None:
+    if best.get("val_objective") is not None:
+        parts.append(f"validation objective {best['val_objective']:+.1f} % vs passive")
+    elif wk is not None:
         parts.append(f"validation Wk ratio to passive {wk:.2f}")
     return ", ".join(parts) + f"  (hps_gym_agents.load_pretrained({name!r}))"
 
