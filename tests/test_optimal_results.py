@@ -24,6 +24,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 import optimal_ceiling  # noqa: E402
 
+ACROSS_MACHINES = {"rel": 1e-9, "abs": 1e-9}
+"""Tolerance of a fresh run against the committed returns. These were computed on
+another machine; the compiled kernels call the C library's exp and log, whose
+CPU-dispatched variants can differ in the last bit, and over a 200-step episode of
+the stiff strut that grows to a few 1e-9 of the return (measured: 1.9e-9 on a return
+of -33). On one machine the replay is exact (``tests/test_optimal.py``)."""
+
 needs_casadi = pytest.mark.skipif(
     importlib.util.find_spec("casadi") is None,
     reason='CasADi is not installed (the optional extra: pip install -e ".[optimal]")')
@@ -107,7 +114,8 @@ def test_committed_passive_returns_are_those_of_the_current_env():
         case = _case(name)
         n = EnvConfig(**case.env_kwargs).n_steps
         j = replay_return(case.env_kwargs, case.road, np.zeros(n))
-        assert j == pytest.approx(float(by["passive"]["episode_return"]), abs=1e-9), name
+        assert j == pytest.approx(float(by["passive"]["episode_return"]),
+                                  **ACROSS_MACHINES), name
 
 
 def test_committed_schedules_replay_to_the_committed_ceiling():
@@ -115,7 +123,8 @@ def test_committed_schedules_replay_to_the_committed_ceiling():
     for name, actions in _schedules().items():
         case = _case(name)
         j = replay_return(case.env_kwargs, case.road, actions)
-        assert j == pytest.approx(float(rows[name]["ceiling"]["episode_return"]), abs=1e-9)
+        assert j == pytest.approx(float(rows[name]["ceiling"]["episode_return"]),
+                                  **ACROSS_MACHINES)
 
 
 def test_committed_fixed_opening_and_law_match_a_fresh_run():
@@ -127,10 +136,10 @@ def test_committed_fixed_opening_and_law_match_a_fresh_run():
     sc = make_scenario(case.env_kwargs, case.road)
     a = float(by["best_constant"]["note"].split()[-1])
     assert rollout(sc, np.full(sc.n_steps, a)).episode_return == pytest.approx(
-        float(by["best_constant"]["episode_return"]), abs=1e-9)
+        float(by["best_constant"]["episode_return"]), **ACROSS_MACHINES)
     law = next(k for k, r in by.items() if r["note"] == "best classical law")
     assert controller_start(sc, law).episode_return == pytest.approx(
-        float(by[law]["episode_return"]), abs=1e-9)
+        float(by[law]["episode_return"]), **ACROSS_MACHINES)
 
 
 @needs_casadi
