@@ -443,6 +443,39 @@ def test_full_observation_and_preview_are_the_state_and_road_ahead() -> None:
     assert np.allclose(obs[12:], q, atol=1e-7)
 
 
+def test_plant_state_is_a_copy_of_the_exact_state_matching_obs_and_info() -> None:
+    env = make(observation="full", road=SINE2)
+    with pytest.raises(RuntimeError, match="reset"):
+        env.plant_state()
+    _, info = env.reset(seed=0)
+    ps = env.plant_state()
+    assert (ps.step, ps.time, ps.z_b, ps.dz_a, ps.last_action) == (0, 0.0, 0.0, 0.0, 0.0)
+    assert ps.orifice_area == ps.commanded_area == env.a_passive
+    assert ps.reference_acceleration == info["reference_acceleration"]
+    assert ps.reference_tire_load == info["reference_tire_load"]
+    n_filter = 2 * len(comfort.weighting_sos("Wk", 1.0 / env.dt))
+    assert ps.comfort_filter == (0.0,) * n_filter
+    for k, a in enumerate((0.7, 1.5, -0.3, -0.3), start=1):
+        obs, _, _, _, info = env.step(np.array([a], np.float32))
+        ps = env.plant_state()
+        played = min(float(np.float32(a)), 1.0)
+        assert ps.step == k and ps.time == info["time"]
+        assert np.array_equal(np.float32([ps.z_b, ps.z_a, ps.dz_b, ps.dz_a]), obs[6:10])
+        assert ps.deflection == pytest.approx(info["deflection"], abs=1e-15)
+        assert ps.orifice_area == info["orifice_area"]
+        assert ps.last_action == pytest.approx(played, abs=1e-12)
+        assert ps.commanded_area == pytest.approx(env.action_to_area(played), rel=1e-12)
+    assert ps.orifice_area != ps.commanded_area  # the valve lags the command
+    assert any(v != 0.0 for v in ps.comfort_filter)
+    before = env.plant_state()
+    with pytest.raises(AttributeError):
+        before.z_b = 1.0  # frozen
+    object.__setattr__(before, "z_b", 1.0)  # forced: the env keeps its own state
+    assert env.plant_state() == ps and env.plant_state().z_b != 1.0
+    env.step(np.zeros(1, np.float32))
+    assert ps.step == 4 and env.plant_state().step == 5  # an earlier copy does not move
+
+
 def test_sensor_noise_is_seeded_and_has_the_configured_level() -> None:
     noisy = make(road=SINE2, sensor_noise={"deflection": 1e-3, "body_acc": 0.1})
     clean = make(road=SINE2)

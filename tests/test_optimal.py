@@ -152,3 +152,7 @@ def test_mpc_rejects_bad_arguments():
         MPC(env, horizon=0)
     with pytest.raises(ValueError, match="one observation"):
         MPC(env).predict(np.zeros((2, 6)))
+    from hps_gym.envs.vector import HPSQuarterCarVectorEnv
+
+    with pytest.raises(ValueError, match="single env"):
+        MPC(HPSQuarterCarVectorEnv(num_envs=2, duration=0.1))

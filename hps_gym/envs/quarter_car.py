@@ -14,7 +14,7 @@ from hps_gym.envs import core
 from hps_gym.envs.config import EnvConfig
 from hps_gym.envs.road_dist import road_sampler
 
-__all__ = ["HPSQuarterCarEnv", "car_spaces", "control_rate"]
+__all__ = ["HPSQuarterCarEnv", "PlantState", "car_spaces", "control_rate"]
 
 
 def control_rate(dt: float) -> float:
@@ -31,6 +31,59 @@ def car_spaces(config: EnvConfig, obs_table) -> tuple[tuple[str, ...], spaces.Bo
     if config.action_type == "discrete":
         return names, obs_space, spaces.Discrete(config.n_actions)
     return names, obs_space, spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
+
+@dataclasses.dataclass(frozen=True)
+class PlantState:
+    """The plant's exact state after the last ``reset`` or ``step`` (a copy, SI units).
+
+    What a full-state controller (e.g. :class:`hps_gym.optimal.mpc.MPC`) reads instead
+    of the sensors. Positions are measured from static equilibrium, up positive.
+
+    Attributes:
+        time: Episode time [s].
+        step: Control steps since the reset.
+        z_b: Body (sprung mass) displacement [m].
+        z_a: Axle (unsprung mass) displacement [m].
+        dz_b: Body velocity [m/s].
+        dz_a: Axle velocity [m/s].
+        orifice_area: Actual (valve-filtered) orifice area [m^2].
+        commanded_area: Orifice area commanded by the last action [m^2].
+        last_action: The last action as played (clipped to [-1, 1]; 0 after a reset).
+        comfort_filter: State of the streaming Wk comfort filter (2 values per
+            second-order section, in section order).
+        inv_a_ref: 1 / a_ref of this episode [s^2/m], the comfort term's scale as the
+            reward applies it.
+        inv_f_ref: 1 / F_ref of this episode [1/N], the tire-load term's scale.
+    """
+
+    time: float
+    step: int
+    z_b: float
+    z_a: float
+    dz_b: float
+    dz_a: float
+    orifice_area: float
+    commanded_area: float
+    last_action: float
+    comfort_filter: tuple[float, ...]
+    inv_a_ref: float
+    inv_f_ref: float
+
+    @property
+    def deflection(self) -> float:
+        """Strut deflection z_b - z_a [m] (compression < 0)."""
+        return self.z_b - self.z_a
+
+    @property
+    def reference_acceleration(self) -> float:
+        """This episode's comfort reference a_ref [m/s^2] (as in the reset ``info``)."""
+        return 1.0 / self.inv_a_ref
+
+    @property
+    def reference_tire_load(self) -> float:
+        """This episode's tire-load reference F_ref [N] (as in the reset ``info``)."""
+        return 1.0 / self.inv_f_ref
+
 
 ENV_DOC = r"""
     ## Description
@@ -182,6 +235,12 @@ ENV_DOC = r"""
     (reward terms 0) plus ``road`` (the road as a mapping),
     ``reference_acceleration`` [m/s^2] and ``reference_tire_load`` [N].
 
+    ``env.unwrapped.plant_state()`` returns the exact state (a frozen
+    :class:`PlantState`: positions, velocities, actual and commanded orifice area,
+    time, step, last action, Wk filter state and the episode's reward scales), for
+    full-state controllers and analysis; the observation is what a controller on
+    the truck would see.
+
     ## Arguments
 
     ``gym.make("HPSQuarterCar-v0", **kwargs)``: every field of
@@ -290,6 +349,25 @@ class HPSQuarterCarEnv(gym.Env[np.ndarray, Any]):
     def area_to_action(self, area: float | np.ndarray) -> float | np.ndarray:
         """Normalised action that commands an orifice area [m^2]."""
         return self._core.opening(area)
+
+    def plant_state(self) -> PlantState:
+        """The plant's exact state now (after the last ``reset`` or ``step``), as a copy.
+
+        Raises:
+            RuntimeError: Before the first ``reset``.
+        """
+        if self.road is None:
+            raise RuntimeError("plant_state() needs an episode: call reset() first")
+        c = self._core
+        w = c.work[0]
+        z_b, z_a, dz_b, dz_a = (float(v) for v in c.state[0])
+        filt = w[core.Work.FILT: core.Work.FILT + 2 * c.sos.shape[0]]
+        return PlantState(
+            time=float(c.t[0]), step=int(round(w[core.Work.STEP])), z_b=z_b, z_a=z_a,
+            dz_b=dz_b, dz_a=dz_a, orifice_area=float(c.area[0]),
+            commanded_area=float(c.cmd[0]), last_action=2.0 * float(w[core.Work.UPREV]) - 1.0,
+            comfort_filter=tuple(float(v) for v in filt),
+            inv_a_ref=float(w[core.Work.INV_AREF]), inv_f_ref=float(w[core.Work.INV_FREF]))
 
     # -- gymnasium API ---------------------------------------------------------------
 

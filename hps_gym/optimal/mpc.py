@@ -11,7 +11,8 @@ What it knows (label it so in any comparison):
 
 * **full state**: it reads the plant's exact state (body and axle positions
   and velocities, the valve's actual area, the Wk filter state and the last
-  command) from the env it drives (``env.unwrapped``), not from the sensors;
+  command) from the env it drives (``env.unwrapped.plant_state()``), not from
+  the sensors;
 * **road**: with ``preview=True`` the road the tire will feel over the horizon,
   from the episode's road object (a perfect road map or look-ahead sensor);
   with ``preview=False`` only the road under the tire now, predicted flat
@@ -25,10 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from hps_gym.envs import core as env_core
 from hps_gym.optimal.model import Smoothing, StepModel
 from hps_gym.optimal.nlp import ShootingProblem
-from hps_gym.optimal.scenario import N_PHYS, rollout, scenario_of
+from hps_gym.optimal.scenario import N_PHYS, model_state, rollout, scenario_of
 
 MPC_IPOPT: dict[str, Any] = {"ipopt.max_iter": 60, "ipopt.tol": 1e-5,
                              "ipopt.acceptable_tol": 1e-3, "ipopt.acceptable_iter": 3}
@@ -56,7 +56,7 @@ class MPC:
         if int(horizon) != horizon or horizon < 1:
             raise ValueError(f"horizon={horizon!r} must be a positive integer (control steps)")
         base = getattr(env, "unwrapped", env)
-        if not hasattr(base, "_core") or base._core.n != 1:
+        if not callable(getattr(base, "plant_state", None)):
             raise ValueError("MPC drives one single env (gym.make('HPSQuarterCar-v0')); got "
                              f"{type(base).__name__}")
         self.env = env
@@ -76,15 +76,14 @@ class MPC:
 
     # -- episode set-up --------------------------------------------------------------
 
-    def _start_episode(self) -> None:
-        base = self.env.unwrapped
+    def _start_episode(self, key: Any) -> None:
         sc = scenario_of(self.env, extra_steps=self.horizon + 1)
         self.scenario = sc
         if self.problem is None:
             model = StepModel(sc, self.smoothing)
             passive = rollout_scale(sc)
             self.problem = ShootingProblem(model, self.horizon, passive, self.options)
-        self._road_key = (id(base.road), base._core.work[0, env_core.Work.INV_AREF])
+        self._road_key = key
         self._plan = None
 
     def _windows(self, k: int) -> np.ndarray:
@@ -96,12 +95,9 @@ class MPC:
         flat = np.tile([now[0], 0.0], (m + 1, 1))
         return np.repeat(flat[None], self.horizon, axis=0)
 
-    def _state(self) -> tuple[np.ndarray, float]:
-        c = self.env.unwrapped._core
-        n_f = self.scenario.n_filter
-        x0 = np.concatenate([c.state[0], [c.area[0] / c.a_center],
-                             c.work[0, env_core.Work.FILT: env_core.Work.FILT + n_f]])
-        return x0, 2.0 * float(c.work[0, env_core.Work.UPREV]) - 1.0
+    def _state(self, ps: Any) -> tuple[np.ndarray, float]:
+        """Model state and last action from a :class:`~hps_gym.envs.quarter_car.PlantState`."""
+        return model_state(ps, self.env.unwrapped.a_passive), ps.last_action
 
     def _warm_start(self, x0: np.ndarray) -> np.ndarray:
         prob = self.problem
@@ -119,14 +115,14 @@ class MPC:
     def plan(self) -> tuple[np.ndarray, float]:
         """Solve from the env's current state: (planned actions (horizon,), solve time [s])."""
         base = self.env.unwrapped
-        c = base._core
-        k = int(round(c.work[0, env_core.Work.STEP]))
-        key = (id(base.road), c.work[0, env_core.Work.INV_AREF])
+        ps = base.plant_state()
+        k = ps.step
+        key = (id(base.road), ps.inv_a_ref)
         if k == 0 or key != self._road_key:
-            self._start_episode()
+            self._start_episode(key)
         prob = self.problem
         assert prob is not None
-        x0, a_prev = self._state()
+        x0, a_prev = self._state(ps)
         sc = self.scenario
         p = prob.params(x0, a_prev, self._windows(k), (sc.inv_a_ref, sc.inv_f_ref))
         t0 = time.perf_counter()

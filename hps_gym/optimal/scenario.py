@@ -149,19 +149,18 @@ def scenario_of(env: gym.Env, env_kwargs: Mapping[str, Any] | None = None, seed:
             that looks past it).
     """
     base = env.unwrapped
-    c = base._core
-    car = base.car
     config = base.config
+    kernel = env_core.Core(config, 1, n_threads=1)  # the constants of this config's kernel
+    ps = base.plant_state()
     dt, nsub, n = config.dt, config.substeps, config.n_steps + int(extra_steps)
     t = np.arange(2 * nsub * n + 1) * (0.5 * dt / nsub)
-    q, dq = base.road.height_rate(t, contact_length=car.contact_length)
+    q, dq = base.road.height_rate(t, contact_length=base.car.contact_length)
     kwargs = dict(env_kwargs) if env_kwargs is not None else {"config": config}
     return Scenario(
         env_kwargs=kwargs, road=base.road, seed=int(seed), config=config,
-        pv=c.pv[0].copy(), cfg=c.cfg.copy(), sos=c.sos.copy(),
-        inv_a_ref=float(c.work[0, env_core.Work.INV_AREF]),
-        inv_f_ref=float(c.work[0, env_core.Work.INV_FREF]),
-        tire_road=np.stack([q, dq], axis=1), a_center=float(c.a_center))
+        pv=kernel.pv[0].copy(), cfg=kernel.cfg, sos=kernel.sos,
+        inv_a_ref=ps.inv_a_ref, inv_f_ref=ps.inv_f_ref,
+        tire_road=np.stack([q, dq], axis=1), a_center=float(base.a_passive))
 
 
 @dataclass
@@ -184,10 +183,11 @@ class Rollout:
     signals: dict[str, np.ndarray]
 
 
-def _model_state(base: Any, n_filter: int) -> np.ndarray:
-    c = base._core
-    filt = c.work[0, env_core.Work.FILT: env_core.Work.FILT + n_filter]
-    return np.concatenate([c.state[0], [c.area[0] / c.a_center], filt])
+def model_state(ps: Any, a_center: float) -> np.ndarray:
+    """The model state of a :class:`~hps_gym.envs.quarter_car.PlantState`: z_b, z_a, dz_b,
+    dz_a, area / A_c and the Wk filter state."""
+    return np.array([ps.z_b, ps.z_a, ps.dz_b, ps.dz_a, ps.orifice_area / a_center,
+                     *ps.comfort_filter])
 
 
 Policy = Callable[[np.ndarray], Any]
@@ -220,7 +220,7 @@ def rollout(scenario: Scenario, actions: Sequence[float] | np.ndarray | None = N
     base = env.unwrapped
     obs, _ = scenario.reset(env)
     states = np.empty((n + 1, scenario.n_states))
-    states[0] = _model_state(base, scenario.n_filter)
+    states[0] = model_state(base.plant_state(), base.a_passive)
     played = np.empty((n, 1), dtype=np.float32)
     rewards = np.empty(n)
     sig = {k: np.empty(n) for k in RECORDED_SIGNALS}
@@ -231,7 +231,7 @@ def rollout(scenario: Scenario, actions: Sequence[float] | np.ndarray | None = N
         obs, r, _, _, info = env.step(played[k])
         rewards[k] = r
         total += r
-        states[k + 1] = _model_state(base, scenario.n_filter)
+        states[k + 1] = model_state(base.plant_state(), base.a_passive)
         for key in RECORDED_SIGNALS:
             sig[key][k] = info[key]
     if own:
