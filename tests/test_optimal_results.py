@@ -143,3 +143,84 @@ def test_committed_ceiling_matches_a_fresh_solve():
     gain = float(old["ceiling"]["episode_return"]) - float(old["passive"]["episode_return"])
     assert fresh["ceiling"]["episode_return"] == pytest.approx(
         float(old["ceiling"]["episode_return"]), abs=1e-3 * gain)
+
+
+def _agent_return(case: optimal_ceiling.Case, policy) -> float:
+    """The agent's episode, played by hand in a gym.make env of its observation settings."""
+    import gymnasium as gym
+
+    from hps_gym.analysis.rollout import env_kwargs
+
+    kw = env_kwargs(case.plant, case.axle, case.load, case.duration, extra=policy.env_kwargs)
+    assert "reward" not in kw
+    env = gym.make("HPSQuarterCar-v0", **kw)
+    obs, _ = env.reset(seed=0, options={"road": case.road})
+    total, done = 0.0, False
+    while not done:
+        obs, r, terminated, truncated, _ = env.step(policy.predict(obs)[0])
+        total += r
+        done = terminated or truncated
+    return total
+
+
+def test_add_agents_adds_scored_rows_without_touching_the_others(tmp_path):
+    from agents import load_pretrained
+    from hps_gym.analysis import ceiling as analysis_ceiling
+
+    data, out = tmp_path / "data", tmp_path / "docs"
+    data.mkdir()
+    out.mkdir()
+    for name in (optimal_ceiling.CSV_NAME, optimal_ceiling.SCHEDULES_NAME,
+                 optimal_ceiling.META_NAME):
+        (data / name).write_text((DATA / name).read_text())
+    (out / "ceiling.md").write_text((ROOT / "docs" / "optimal" / "ceiling.md").read_text())
+    old_meta = json.loads((data / optimal_ceiling.META_NAME).read_text())
+    old = list(csv.DictReader(io.StringIO((data / optimal_ceiling.CSV_NAME).read_text())))
+    argv = ["--add-agents", "--agents", "td3-long", "--no-mpc", "--data-out", str(data),
+            "--out", str(out)]
+    for _ in range(2):  # a second run replaces the rows, it does not duplicate them
+        assert optimal_ceiling.main(argv) == 0
+    new = list(csv.DictReader(io.StringIO((data / optimal_ceiling.CSV_NAME).read_text())))
+    key = "agent:td3-long"
+    assert [r for r in new if r["controller"] != key] == [
+        r for r in old if r["controller"] != key]
+    agent_rows = {r["scenario"]: r for r in new if r["controller"] == key}
+    by_old = defaultdict(dict)
+    for r in old:
+        by_old[r["scenario"]][r["controller"]] = r
+    assert sorted(agent_rows) == sorted(by_old) and len(new) - len(agent_rows) == len(
+        [r for r in old if r["controller"] != key])
+    for name, r in agent_rows.items():
+        j = float(r["episode_return"])
+        j_p, j_b, j_c = (float(by_old[name][c]["episode_return"])
+                         for c in ("passive", "best_constant", "ceiling"))
+        assert float(r["fraction_of_ceiling"]) == fraction_of_ceiling(j, j_p, j_c)
+        assert float(r["headroom_closed"]) == headroom_closed(j, j_b, j_c)
+    name = sorted(agent_rows)[0]
+    assert float(agent_rows[name]["episode_return"]) == pytest.approx(
+        _agent_return(_case(name), load_pretrained("td3-long")), abs=1e-9)
+
+    meta = json.loads((data / optimal_ceiling.META_NAME).read_text())
+    assert {k: meta[k] for k in ("command", "code_version", "scenarios")} == {
+        k: old_meta[k] for k in ("command", "code_version", "scenarios")}
+    (added,) = meta["additions"]
+    assert added["controllers"] == [key] and "--add-agents" in added["command"]
+    md = (out / "ceiling.md").read_text()
+    header = optimal_ceiling.provenance(md)
+    assert (header["command"], header["version"]) == (meta["command"], meta["code_version"])
+    assert header["additions"] == meta["additions"]
+    assert "agent td3-long" in md and (out / "ceiling_time_histories.png").stat().st_size > 0
+
+    parsed = analysis_ceiling.parse((data / optimal_ceiling.CSV_NAME).read_text(), meta)
+    table = [{"controller": key, "plant": p, "family": f} for p, f in parsed.returns]
+    analysis_ceiling.add_yardsticks(table, parsed)
+    for row in table:
+        sub = [r for r in agent_rows.values()
+               if (r["plant"], r["family"]) == (row["plant"], row["family"])]
+        means = {c: np.mean([float(by_old[r["scenario"]][c]["episode_return"]) for r in sub])
+                 for c in ("passive", "best_constant", "ceiling")}
+        j = np.mean([float(r["episode_return"]) for r in sub])
+        assert row["headroom_closed"] == pytest.approx(
+            headroom_closed(j, means["best_constant"], means["ceiling"]), rel=1e-12)
+        assert row["fraction_of_ceiling"] == pytest.approx(
+            fraction_of_ceiling(j, means["passive"], means["ceiling"]), rel=1e-12)
