@@ -31,8 +31,8 @@ is re-run).
 Usage::
 
     NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 .venv/bin/python scripts/optimal_ceiling.py \\
-        --out docs/optimal            # the committed subset (12 scenarios)
-    ... --all --out /tmp/all --data-out /tmp/all   # every family x axle x load x plant
+        --all --out docs/optimal      # every family x axle x load x plant (24 scenarios)
+    ... --out /tmp/sub --data-out /tmp/sub   # front full and rear empty only (12), elsewhere
     ... --scenarios paper-bump-rear-empty --duration 1 --horizon-study 10,20,30
     ... --provenance docs/optimal/ceiling.md   # rewrite ceiling_meta.json from that header
     ... --add-agents --agents td3-long,td3     # agent rows into the committed results
