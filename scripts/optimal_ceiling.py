@@ -31,8 +31,9 @@ is re-run).
 Usage::
 
     NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 .venv/bin/python scripts/optimal_ceiling.py \\
-        --all --out docs/optimal      # every family x axle x load x plant (24 scenarios)
-    ... --out /tmp/sub --data-out /tmp/sub   # front full and rear empty only (12), elsewhere
+        --out docs/optimal            # front full and rear empty (12 scenarios)
+    ... --all --out docs/optimal      # every family x axle x load x plant (24 scenarios)
+    ... --scenarios paper-sine-rear-full,field-iso-front-empty --out /tmp/x --data-out /tmp/x
     ... --scenarios paper-bump-rear-empty --duration 1 --horizon-study 10,20,30
     ... --provenance docs/optimal/ceiling.md   # rewrite ceiling_meta.json from that header
     ... --add-agents --agents td3-long,td3     # agent rows into the committed results
@@ -113,8 +114,9 @@ class Case:
 
 
 def cases(full: bool, duration: float, only: Sequence[str] = ()) -> list[Case]:
-    """The scenarios: every family x plant x (axle, load) of the subset or of all four."""
-    pairs = AXLE_LOADS_ALL if full else AXLE_LOADS_SUBSET
+    """The scenarios: every family x plant x (axle, load) of the subset or of all four;
+    ``only`` picks scenarios by name from all four (axle, load) pairs, ``full`` or not."""
+    pairs = AXLE_LOADS_ALL if full or only else AXLE_LOADS_SUBSET
     out = [Case(p, f, a, lo, duration) for p in PLANTS for f in FAMILY_ROADS for a, lo in pairs]
     if only:
         unknown = sorted(set(only) - {c.name for c in out})
@@ -767,7 +769,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--horizon", type=int, default=20, help="MPC horizon [control steps]")
     ap.add_argument("--no-mpc", action="store_true",
                     help="skip the MPC rows (with --add-agents: the figure's MPC trace)")
-    ap.add_argument("--scenarios", default="", help="comma-separated scenario names")
+    ap.add_argument("--scenarios", default="",
+                    help="comma-separated scenario names (of any axle x load)")
     ap.add_argument("--agents", default="", metavar="NAME[,NAME...]",
                     help="shipped agents (agents/pretrained) to roll as controllers "
                          f"{AGENT_PREFIX}NAME")

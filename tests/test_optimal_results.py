@@ -224,3 +224,14 @@ def test_add_agents_adds_scored_rows_without_touching_the_others(tmp_path):
             headroom_closed(j, means["best_constant"], means["ceiling"]), rel=1e-12)
         assert row["fraction_of_ceiling"] == pytest.approx(
             fraction_of_ceiling(j, means["passive"], means["ceiling"]), rel=1e-12)
+
+
+def test_named_scenarios_come_from_every_axle_and_load():
+    subset = {c.name for c in optimal_ceiling.cases(False, 2.0)}
+    full = {c.name for c in optimal_ceiling.cases(True, 2.0)}
+    assert len(subset) == 12 and len(full) == 24 and subset < full
+    picked = optimal_ceiling.cases(False, 1.0, ["paper-sine-rear-full", "field-iso-front-full"])
+    assert [(c.name, c.duration) for c in picked] == [
+        ("paper-sine-rear-full", 1.0), ("field-iso-front-full", 1.0)]
+    with pytest.raises(SystemExit, match="paper-sine-rear-half.*valid"):
+        optimal_ceiling.cases(False, 2.0, ["paper-sine-rear-half"])
