@@ -16,6 +16,15 @@ Usage::
     python scripts/benchmark.py            # everything, writes docs/benchmarks.md
     python scripts/benchmark.py --quick    # fewer repetitions, no file written
     python scripts/benchmark.py --no-write
+    python scripts/benchmark.py --training         # SB3 training throughput only
+    python scripts/benchmark.py --training-quick --doc /tmp/b.md   # tiny budgets
+
+``--training`` times ``model.learn`` of PPO, SAC and TD3 in four groups of
+setups: (a) SB3 as its docs show on HPSQuarterCar-v0, (b) the same on a
+classic-control peer, (c) the shipped configs as ``hps-gym train`` builds them
+(default reward), (d) the shipped configs with throughput knobs set; it
+rewrites only the marked training section of docs/benchmarks.md, and the other
+modes keep that section.
 
 Every step uses pre-generated random actions; episodes end and reset as they
 would in training (CartPole every ~20 steps, HPSQuarterCar every 1000 steps),
@@ -27,6 +36,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import gc
 import math
 import os
 import platform
@@ -35,6 +45,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -468,8 +479,10 @@ def write_doc(single: dict, vector: list[dict], first_step: tuple[list[float], l
     DOC.parent.mkdir(parents=True, exist_ok=True)
     from hps_gym.files import write_atomic
 
-    write_atomic(DOC, "\n".join(lines).rstrip() + "\n")
-    print(f"wrote {DOC.relative_to(ROOT)}")
+    text = "\n".join(lines).rstrip() + "\n"
+    kept = training_block(DOC.read_text()) if DOC.exists() else None
+    write_atomic(DOC, text if kept is None else splice_training(text, kept))
+    print(f"wrote {DOC}")
 
 
 READING = """
@@ -513,6 +526,456 @@ step); rerun a few times before comparing builds.
 """
 
 
+# --- training throughput (--training) -------------------------------------------------
+
+TRAIN_BEGIN = "<!-- begin: training throughput (python scripts/benchmark.py --training) -->"
+TRAIN_END = "<!-- end: training throughput -->"
+"""Markers of the training section of docs/benchmarks.md (the only part --training writes)."""
+
+PEERS = {"ppo": "CartPole-v1", "sac": "Pendulum-v1", "td3": "Pendulum-v1"}
+"""Classic-control peer of each algorithm (SAC and TD3 need a Box action space)."""
+
+DOCS_N_ENVS = 8
+"""``make_vec_env(env_id, n_envs=8)`` of the "SB3 as its docs show" rows."""
+
+EXPLORE: dict[str, tuple[tuple[str, ...], ...]] = {
+    "ppo": (("n_envs=16",), ("n_envs=256",), ("hyperparameters.batch_size=4096",),
+            ("torch_threads=2",), ("policy_kwargs.net_arch={pi: [32, 32], vf: [32, 32]}",),
+            ("n_envs=256", "hyperparameters.batch_size=8192")),
+    "sac": (("n_envs=64",), ("n_envs=256",), ("hyperparameters.train_freq=4",),
+            ("hyperparameters.batch_size=64",), ("torch_threads=2",),
+            ("policy_kwargs.net_arch=[64, 64]",),
+            ("n_envs=256", "policy_kwargs.net_arch=[64, 64]")),
+}
+EXPLORE["td3"] = EXPLORE["sac"]
+"""``hps-gym train --set`` overrides of the shipped config explored in group (d)."""
+
+
+class TrainBudget(NamedTuple):
+    """Env steps per training measurement.
+
+    Attributes:
+        on_policy: PPO steps (SB3 rounds up to whole rollouts).
+        off_policy: SAC/TD3 steps after the untimed ``learning_starts`` phase.
+        min_vector_steps: SAC/TD3 measure at least this many steps of the vector env.
+        ppo_n_steps: PPO's ``n_steps`` (quick mode only; None: as configured).
+        learning_starts: SAC/TD3 ``learning_starts`` (quick mode only; None: as configured).
+        collect_garbage: ``gc.collect()`` before each timed call.
+        max_wall: SAC/TD3 timed calls stop at the first vector step after this many
+            seconds (None: no cap); PPO always completes its rollouts.
+    """
+
+    on_policy: int
+    off_policy: int
+    min_vector_steps: int
+    ppo_n_steps: int | None = None
+    learning_starts: int | None = None
+    collect_garbage: bool = True
+    max_wall: float | None = None
+
+
+FULL_BUDGET = TrainBudget(on_policy=16_384, off_policy=3_000, min_vector_steps=64,
+                          max_wall=20.0)
+QUICK_BUDGET = TrainBudget(on_policy=128, off_policy=32, min_vector_steps=2, ppo_n_steps=8,
+                           learning_starts=32, collect_garbage=False)
+
+
+class TrainSetup(NamedTuple):
+    """One measured training setup.
+
+    Attributes:
+        algo: ``ppo``, ``sac`` or ``td3`` (always the same SB3 class).
+        group: ``a`` SB3 as its docs show on HPSQuarterCar-v0, ``b`` the same on the
+            peer env, ``c`` the shipped config as ``hps-gym train`` builds it (default
+            reward), ``d`` the shipped config with ``overrides``.
+        env_id: Gymnasium id of the env.
+        overrides: ``hps-gym train --set`` strings (group d).
+    """
+
+    algo: str
+    group: str
+    env_id: str = "HPSQuarterCar-v0"
+    overrides: tuple[str, ...] = ()
+
+    @property
+    def label(self) -> str:
+        """Short name of the setup for the tables."""
+        if self.group in ("a", "b"):
+            return f"({self.group}) SB3 docs, {self.env_id}"
+        if not self.overrides:
+            return f"(c) configs/{self.algo}.yml"
+        return "(d) " + ", ".join(f"`{o}`" for o in self.overrides)
+
+
+def training_setups(algos: tuple[str, ...] = ("ppo", "sac", "td3")) -> list[TrainSetup]:
+    """The setups of ``--training`` in run order: per algorithm a, b, c, then each d."""
+    out = []
+    for algo in algos:
+        out += [TrainSetup(algo, "a"), TrainSetup(algo, "b", PEERS[algo]), TrainSetup(algo, "c")]
+        out += [TrainSetup(algo, "d", overrides=o) for o in EXPLORE[algo]]
+    return out
+
+
+def build_docs_model(setup: TrainSetup, budget: TrainBudget) -> Any:
+    """``Algo("MlpPolicy", make_vec_env(env_id, n_envs=8), seed=0)``, SB3's defaults.
+
+    torch runs one thread (``torch.set_num_threads(1)``), like the shipped configs.
+    """
+    import stable_baselines3 as sb3
+    import torch
+    from stable_baselines3.common.env_util import make_vec_env
+
+    import hps_gym  # noqa: F401  (registers HPSQuarterCar-v0)
+
+    torch.set_num_threads(1)
+    env = make_vec_env(setup.env_id, n_envs=DOCS_N_ENVS)
+    extra = {k.split(".")[1]: v for k, v in budget_overrides(setup.algo, budget).items()}
+    return getattr(sb3, setup.algo.upper())("MlpPolicy", env, seed=0, **extra)
+
+
+def build_config_model(setup: TrainSetup, budget: TrainBudget) -> Any:
+    """The shipped config built as ``hps-gym train`` builds it, with the env's default reward.
+
+    ``env_kwargs.reward`` is removed from ``configs/<algo>.yml``, the overrides are
+    applied by :func:`agents.config.load_config`, then torch threads, vector env,
+    VecNormalize and model come from the functions :func:`agents.train.train` calls.
+    """
+    import torch
+
+    from agents.build import build_model, make_vec_env, wrap_normalize
+    from agents.config import config_path, load_config, read_yaml
+
+    data = read_yaml(config_path(setup.algo))
+    data.get("env_kwargs", {}).pop("reward", None)
+    extra = [f"{k}={v}" for k, v in budget_overrides(setup.algo, budget).items()]
+    cfg = load_config(data=data, overrides=[*setup.overrides, *extra])
+    torch.set_num_threads(cfg.torch_threads)
+    venv = wrap_normalize(make_vec_env(cfg, seed=cfg.seed), cfg)
+    return build_model(cfg, venv, seed=cfg.seed)
+
+
+def budget_overrides(algo: str, budget: TrainBudget) -> dict[str, int]:
+    """Hyperparameters a (quick) budget sets, as dotted config keys."""
+    key, value = ("n_steps", budget.ppo_n_steps) if algo == "ppo" else \
+        ("learning_starts", budget.learning_starts)
+    return {} if value is None else {f"hyperparameters.{key}": value}
+
+
+def build_setup_model(setup: TrainSetup, budget: TrainBudget) -> Any:
+    """The model of a setup (groups a, b: SB3 docs; c, d: the shipped config)."""
+    build = build_docs_model if setup.group in ("a", "b") else build_config_model
+    return build(setup, budget)
+
+
+def grad_steps_per_1k(model: Any) -> float:
+    """Gradient steps per 1000 env steps of a PPO, SAC or TD3 model's settings."""
+    if hasattr(model, "n_epochs"):  # on-policy: n_epochs passes over each rollout
+        rollout = model.n_steps * model.n_envs
+        return 1000.0 * model.n_epochs * math.ceil(rollout / model.batch_size) / rollout
+    per = model.train_freq.frequency * model.n_envs
+    grads = per if model.gradient_steps < 0 else model.gradient_steps
+    return 1000.0 * grads / per
+
+
+def net_name(model: Any) -> str:
+    """The policy's hidden layers, e.g. ``64-64`` or ``pi 64-64, vf 64-64``."""
+    arch = model.policy.net_arch
+    if isinstance(arch, dict):
+        return ", ".join(f"{k} {'-'.join(map(str, v))}" for k, v in arch.items())
+    return "-".join(map(str, arch))
+
+
+def stop_after(seconds: float | None) -> Any:
+    """An SB3 callback that stops ``learn`` at its first step after ``seconds`` (None: never)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class StopAfter(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.deadline = time.perf_counter() + (math.inf if seconds is None else seconds)
+
+        def _on_step(self) -> bool:
+            return time.perf_counter() < self.deadline
+
+    return StopAfter()
+
+
+def measure_learn(model: Any, algo: str, budget: TrainBudget) -> dict[str, float]:
+    """Env steps, wall and process CPU seconds of one timed ``model.learn``.
+
+    SAC and TD3 first learn untimed through ``learning_starts`` and their first
+    gradient step; the timed call then continues (``reset_num_timesteps=False``)
+    and stops early at ``budget.max_wall`` (``capped``). PPO learns from its fresh
+    model (the first rollout included).
+    """
+    on_policy = algo == "ppo"
+    callback = None if on_policy else stop_after(budget.max_wall)
+    if on_policy:
+        goal = budget.on_policy
+    else:
+        model.learn(model.learning_starts + model.n_envs * model.train_freq.frequency)
+        goal = max(budget.off_policy, budget.min_vector_steps * model.n_envs)
+    if budget.collect_garbage:
+        gc.collect()
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
+    n0 = model.num_timesteps
+    t0, c0 = time.perf_counter(), time.process_time()
+    model.learn(goal, reset_num_timesteps=on_policy, callback=callback)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    steps = model.num_timesteps - n0
+    return {"steps": steps, "wall": wall, "cpu": cpu, "load": load, "capped": steps < goal}
+
+
+def run_setup(setup: TrainSetup, budget: TrainBudget) -> dict[str, Any]:
+    """Build, measure and close one setup; its settings and one measurement."""
+    import torch
+
+    model = build_setup_model(setup, budget)
+    out = {"cars": model.n_envs, "threads": torch.get_num_threads(), "net": net_name(model),
+           "batch": model.batch_size, "grads_per_1k": grad_steps_per_1k(model)}
+    out.update(measure_learn(model, setup.algo, budget))
+    model.env.close()
+    return out
+
+
+def summarise(setup: TrainSetup, runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """One table row from the rounds of a setup (medians of steps/s over the rounds)."""
+    sps = [r["steps"] / r["wall"] for r in runs]
+    cpu_sps = [r["steps"] / r["cpu"] for r in runs]
+    first = runs[0]
+    return {"setup": setup, "label": setup.label, "algo": setup.algo, "group": setup.group,
+            "env_id": setup.env_id, **{k: first[k] for k in ("cars", "threads", "net", "batch",
+                                                          "grads_per_1k")},
+            "steps": statistics.median(r["steps"] for r in runs),
+            "wall": statistics.median(r["wall"] for r in runs),
+            "cpu": statistics.median(r["cpu"] for r in runs),
+            "load": statistics.median(r["load"] for r in runs),
+            "sps": statistics.median(sps), "sps_min": min(sps), "sps_max": max(sps),
+            "cpu_sps": statistics.median(cpu_sps), "rounds": len(runs),
+            "capped": any(r.get("capped", False) for r in runs)}
+
+
+def add_ratios(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Set each row's ``vs_a`` / ``cpu_vs_a``: its steps/s over its algorithm's row (a)."""
+    ref = {r["algo"]: r for r in rows if r["group"] == "a"}
+    for r in rows:
+        a = ref[r["algo"]]
+        r["vs_a"] = r["sps"] / a["sps"]
+        r["cpu_vs_a"] = r["cpu_sps"] / a["cpu_sps"]
+    return rows
+
+
+def warm_up_training() -> None:
+    """One short learn of each kind of setup, so no measurement pays first-call costs."""
+    for setup in (TrainSetup("ppo", "a"), TrainSetup("ppo", "c"), TrainSetup("sac", "a"),
+                  TrainSetup("sac", "c")):
+        run_setup(setup, QUICK_BUDGET)
+
+
+def bench_training(budget: TrainBudget, rounds: int = 1,
+                   setups: list[TrainSetup] | None = None) -> list[dict[str, Any]]:
+    """Measure every setup ``rounds`` times (round by round, setups in order); table rows."""
+    setups = training_setups() if setups is None else setups
+    warm_up_training()
+    runs: dict[TrainSetup, list[dict[str, Any]]] = {s: [] for s in setups}
+    for k in range(rounds):
+        for s in setups:
+            m = run_setup(s, budget)
+            runs[s].append(m)
+            print(f"  round {k + 1}: {s.algo} {s.label}: {m['steps']} steps in {m['wall']:.2f} s "
+                  f"= {m['steps'] / m['wall']:,.0f} steps/s (CPU {m['cpu']:.2f} s; load "
+                  f"{m['load']:.2f})", flush=True)
+    return add_ratios([summarise(s, runs[s]) for s in setups])
+
+
+def training_versions() -> str:
+    """Versions of the packages a training measurement depends on."""
+    from importlib.metadata import version
+
+    return (f"Python {platform.python_version()}, torch {version('torch')}, "
+            f"stable-baselines3 {version('stable-baselines3')}, gymnasium "
+            f"{version('gymnasium')}, numpy {np.__version__}, numba {version('numba')}")
+
+
+def _fmt_rate(x: float) -> str:
+    return f"{x:,.0f}"
+
+
+def training_table(rows: list[dict[str, Any]]) -> list[str]:
+    """The Markdown table of every row."""
+    spread = any(r["rounds"] > 1 for r in rows)
+    head = ("| algo | setup | env | cars | torch threads | net | batch | grad steps / 1k env "
+            "steps | env steps timed | wall s | steps/s | vs (a) | steps / CPU s | CPU vs (a) "
+            "| load 1 min |")
+    if spread:
+        head = head.replace("| steps/s |", "| steps/s | min-max over rounds |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in rows:
+        rng = f" {_fmt_rate(r['sps_min'])}-{_fmt_rate(r['sps_max'])} |" if spread else ""
+        lines.append(
+            f"| {r['algo'].upper()} | {r['label']} | {r['env_id']} | {r['cars']} | "
+            f"{r['threads']} | {r['net']} | {r['batch']} | {r['grads_per_1k']:.1f} | "
+            f"{r['steps']:.0f}{' (cap)' if r['capped'] else ''} | {r['wall']:.2f} | "
+            f"{_fmt_rate(r['sps'])} |{rng} "
+            f"{r['vs_a']:.2f}x | {_fmt_rate(r['cpu_sps'])} | {r['cpu_vs_a']:.2f}x | "
+            f"{r['load']:.2f} |")
+    return lines
+
+
+def peer_table(rows: list[dict[str, Any]]) -> list[str]:
+    """(a) against its classic-control peer (b), per algorithm."""
+    lines = ["| algo | (a) HPSQuarterCar-v0, steps/s | peer (b) | peer, steps/s | (a) / (b) | "
+             "(a) / (b) in CPU time |", "|---|---|---|---|---|---|"]
+    for algo in dict.fromkeys(r["algo"] for r in rows):
+        a = next(r for r in rows if r["algo"] == algo and r["group"] == "a")
+        b = next(r for r in rows if r["algo"] == algo and r["group"] == "b")
+        lines.append(f"| {algo.upper()} | {_fmt_rate(a['sps'])} | {b['env_id']} | "
+                     f"{_fmt_rate(b['sps'])} | {a['sps'] / b['sps']:.2f}x | "
+                     f"{a['cpu_sps'] / b['cpu_sps']:.2f}x |")
+    return lines
+
+
+def training_reading(rows: list[dict[str, Any]]) -> list[str]:
+    """One paragraph per algorithm, every figure taken from the rows."""
+    out = []
+    for algo in dict.fromkeys(r["algo"] for r in rows):
+        mine = [r for r in rows if r["algo"] == algo]
+        a, b, c = (next(r for r in mine if r["group"] == g) for g in "abc")
+        best = max(mine, key=lambda r: r["sps"])
+        knobs = ", ".join(f"{r['label'][4:]} {r['sps'] / c['sps']:.2f}x"
+                          for r in mine if r["group"] == "d")
+        out.append(
+            f"- {algo.upper()}: SB3's documented setup runs HPSQuarterCar-v0 at "
+            f"{_fmt_rate(a['sps'])} env steps/s, {a['sps'] / b['sps']:.2f}x its peer "
+            f"{b['env_id']} ({_fmt_rate(b['sps'])}/s). configs/{algo}.yml as `hps-gym train` "
+            f"builds it runs at {c['vs_a']:.2f}x (a) ({c['cars']} cars, "
+            f"{c['grads_per_1k']:.1f} gradient steps per 1k env steps against "
+            f"{a['grads_per_1k']:.1f} for (a)). Against (c): {knobs}. Fastest row: "
+            f"{best['label']}, {best['vs_a']:.2f}x (a) at {best['grads_per_1k']:.1f} gradient "
+            "steps per 1k env steps.")
+    return out
+
+
+TRAINING_HOW = """\
+How: every row is one `model.learn` of the SB3 class named in its algo column,
+timed with `time.perf_counter` (wall) and `time.process_time` (CPU of this
+process, all its threads), in one process, the setups back to back in the
+order of the table after one short warm-up learn of each kind of setup (numba
+and torch first calls). Steps/s are env steps (summed over the cars) per
+second of the timed call, including rollouts, gradient steps and SB3's
+bookkeeping; validation, checkpoints and the run folder's CSV/TensorBoard
+logger of `hps-gym train` are not part of it (SB3's default logger, no output).
+PPO learns from a fresh model (SB3 completes the last rollout, so the step
+count is a whole number of rollouts); SAC and TD3 first learn untimed through
+`learning_starts` and their first gradient step, then the timed call goes on
+for the step budget or until the time cap, whichever comes first ("(cap)"
+after the step count; the rate is then over the steps done).
+
+- (a) SB3 as its docs show: `make_vec_env("HPSQuarterCar-v0", n_envs=8)`
+  (DummyVecEnv over `gym.make`, default env keywords and reward) and
+  `Algo("MlpPolicy", env, seed=0)` with SB3's default hyperparameters.
+- (b) the same on the peer: CartPole-v1 for PPO; Pendulum-v1 for SAC and TD3,
+  which need a Box action space.
+- (c) configs/<algo>.yml built by `agents.build` as `hps-gym train` builds it
+  (batched native vector env, VecNormalize, the config's hyperparameters and
+  torch threads), with `env_kwargs.reward` removed, i.e. the env's default reward.
+- (d) (c) with the `hps-gym train --set` overrides named in the setup column.
+
+All rows run torch with one thread except `torch_threads=2`: rows (a) and (b)
+call `torch.set_num_threads(1)` (the machine line gives torch's thread count at
+the start of the process, its default unless OMP_NUM_THREADS is set).
+"grad steps / 1k env steps" is what the settings prescribe (PPO: n_epochs x
+minibatches per rollout; SAC/TD3: gradient_steps per train_freq x cars); a row
+with fewer of them learns less per env step, so its speed is not a free gain.
+Ratios "vs (a)" divide by row (a) of the same algorithm. Other processes share
+the machine; the load column is the 1-minute load average when each timed call
+started.
+"""
+
+
+def budget_line(budget: TrainBudget) -> str:
+    """The step budgets of a run, in words."""
+    cap = "no time cap" if budget.max_wall is None else f"time cap {budget.max_wall:g} s"
+    quick = [f"{k.split('.')[1]}={v}" for algo in ("ppo", "sac")
+             for k, v in budget_overrides(algo, budget).items()]
+    return (f"Budget per measurement: PPO {budget.on_policy:,} env steps (whole rollouts); "
+            f"SAC/TD3 the larger of {budget.off_policy:,} env steps and "
+            f"{budget.min_vector_steps} steps of the vector env after learning_starts, {cap}"
+            + (f"; quick mode, every model with {', '.join(quick)}" if quick else "") + ".")
+
+
+def training_section(rows: list[dict[str, Any]], meta: dict[str, Any]) -> str:
+    """The marked training section of docs/benchmarks.md."""
+    lines = [
+        TRAIN_BEGIN,
+        "## Training throughput (SB3 learn loop)",
+        "",
+        f"Generated by `{meta['command']}` on {meta['date']} ({meta['cpu']}, "
+        f"{meta['cores']} cores; {meta['versions']}; torch threads at start "
+        f"{meta['torch_default_threads']}; {meta['thread_env']}).",
+        f"Load average before / after: {meta['load_before']} / {meta['load_after']} "
+        f"(1, 5, 15 min); {meta['rounds']} round(s), {meta['elapsed']:.0f} s in all.",
+        budget_line(meta["budget"]),
+        "",
+        TRAINING_HOW,
+        "### Every setup",
+        "",
+        *training_table(rows),
+        "",
+        "### HPSQuarterCar-v0 (a) against its classic-control peer (b)",
+        "",
+        *peer_table(rows),
+        "",
+        "### Reading (figures from the tables above)",
+        "",
+        *training_reading(rows),
+        TRAIN_END,
+    ]
+    return "\n".join(lines)
+
+
+def training_block(text: str) -> str | None:
+    """The marked training section of a document (markers included), or None."""
+    i, j = text.find(TRAIN_BEGIN), text.find(TRAIN_END)
+    if i < 0 or j < i:
+        return None
+    return text[i:j + len(TRAIN_END)]
+
+
+def splice_training(text: str, section: str) -> str:
+    """``text`` with its training section replaced by ``section`` (appended if absent)."""
+    old = training_block(text)
+    if old is not None:
+        return text.replace(old, section, 1)
+    return (text.rstrip("\n") + "\n\n" if text.strip() else "") + section + "\n"
+
+
+def run_training(budget: TrainBudget, rounds: int, doc: Path | None,
+                 command: str) -> list[dict[str, Any]]:
+    """Measure, print, and (``doc`` given) write the training section of ``doc``."""
+    import torch
+
+    meta = {"date": _dt.date.today().isoformat(), "cpu": cpu_name(), "cores": os.cpu_count(),
+            "load_before": loadavg(), "torch_default_threads": torch.get_num_threads(),
+            "thread_env": ", ".join(f"{k}={os.environ.get(k, 'unset')}"
+                                    for k in ("OMP_NUM_THREADS", "NUMBA_NUM_THREADS")),
+            "rounds": rounds, "command": command, "budget": budget}
+    print(f"load average: {meta['load_before']}", flush=True)
+    t0 = time.perf_counter()
+    rows = bench_training(budget, rounds)
+    meta.update(load_after=loadavg(), elapsed=time.perf_counter() - t0,
+                versions=training_versions())
+    print(f"load average: {meta['load_after']}")
+    section = training_section(rows, meta)
+    print(section)
+    if doc is not None:
+        from hps_gym.files import write_atomic
+
+        old = doc.read_text() if doc.exists() else ""
+        write_atomic(doc, splice_training(old, section))
+        print(f"wrote the training section of {doc}")
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="short run, no doc written")
@@ -520,8 +983,26 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sizes", type=int, nargs="*", default=list(VECTOR_SIZES))
     parser.add_argument("--plants", action="store_true",
                         help="only the field vs paper plant step cost (docs/benchmarks-plants.md)")
+    parser.add_argument("--training", action="store_true",
+                        help="only SB3 training throughput (the training section of the doc)")
+    parser.add_argument("--training-quick", action="store_true",
+                        help="the --training setups with tiny budgets (a test of the script; "
+                             "writes only to an explicit --doc)")
+    parser.add_argument("--rounds", type=int, default=None,
+                        help="--training: rounds over all setups, medians reported "
+                             "(default 2; 1 with --training-quick)")
+    parser.add_argument("--doc", type=Path, default=None,
+                        help=f"--training: document to write (default {DOC.relative_to(ROOT)})")
     args = parser.parse_args(argv)
     quick = args.quick
+    if args.training or args.training_quick:
+        budget = QUICK_BUDGET if args.training_quick else FULL_BUDGET
+        doc = args.doc if (args.doc or args.training_quick) else DOC
+        command = " ".join(["python scripts/benchmark.py", *(argv if argv is not None
+                                                              else sys.argv[1:])])
+        rounds = args.rounds or (1 if args.training_quick else 2)
+        run_training(budget, max(1, rounds), None if args.no_write else doc, command)
+        return 0
     if args.plants:
         text = bench_plants(quick)
         print(text)
