@@ -750,7 +750,8 @@ def summarise(setup: TrainSetup, runs: list[dict[str, Any]]) -> dict[str, Any]:
             "cpu": statistics.median(r["cpu"] for r in runs),
             "load": statistics.median(r["load"] for r in runs),
             "sps": statistics.median(sps), "sps_min": min(sps), "sps_max": max(sps),
-            "cpu_sps": statistics.median(cpu_sps), "rounds": len(runs),
+            "cpu_sps": statistics.median(cpu_sps), "cpu_sps_min": min(cpu_sps),
+            "cpu_sps_max": max(cpu_sps), "rounds": len(runs),
             "capped": any(r.get("capped", False) for r in runs)}
 
 
@@ -834,25 +835,47 @@ def peer_table(rows: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+def _pair(x: float, y: float) -> str:
+    """``"1.23x (CPU 1.10x)"``: a wall-clock ratio and its CPU-time ratio."""
+    return f"{x:.2f}x (CPU {y:.2f}x)"
+
+
+def spread_line(rows: list[dict[str, Any]]) -> str | None:
+    """Round-to-round spread of the rates (max / min - 1), or None for one round."""
+    if not any(r["rounds"] > 1 for r in rows):
+        return None
+    wall = {f"{r['algo'].upper()} {r['label']}": r["sps_max"] / r["sps_min"] - 1 for r in rows}
+    cpu = [r["cpu_sps_max"] / r["cpu_sps_min"] - 1 for r in rows]
+    worst = max(wall, key=wall.get)
+    mid_wall, mid_cpu = statistics.median(wall.values()), statistics.median(cpu)
+    return (f"- Noise: between rounds the same row's steps/s differed by {mid_wall:.0%} in "
+            f"the median row and by {wall[worst]:.0%} at most ({worst}); its steps per CPU "
+            f"second by {mid_cpu:.0%} in the median row and {max(cpu):.0%} at most. Ratios "
+            "within that spread do not separate two setups.")
+
+
 def training_reading(rows: list[dict[str, Any]]) -> list[str]:
-    """One paragraph per algorithm, every figure taken from the rows."""
+    """One paragraph per algorithm and one on the noise, every figure taken from the rows."""
     out = []
     for algo in dict.fromkeys(r["algo"] for r in rows):
         mine = [r for r in rows if r["algo"] == algo]
         a, b, c = (next(r for r in mine if r["group"] == g) for g in "abc")
         best = max(mine, key=lambda r: r["sps"])
-        knobs = ", ".join(f"{r['label'][4:]} {r['sps'] / c['sps']:.2f}x"
+        knobs = ", ".join(f"{r['label'][4:]} "
+                          f"{_pair(r['sps'] / c['sps'], r['cpu_sps'] / c['cpu_sps'])}"
                           for r in mine if r["group"] == "d")
         out.append(
             f"- {algo.upper()}: SB3's documented setup runs HPSQuarterCar-v0 at "
-            f"{_fmt_rate(a['sps'])} env steps/s, {a['sps'] / b['sps']:.2f}x its peer "
-            f"{b['env_id']} ({_fmt_rate(b['sps'])}/s). configs/{algo}.yml as `hps-gym train` "
-            f"builds it runs at {c['vs_a']:.2f}x (a) ({c['cars']} cars, "
+            f"{_fmt_rate(a['sps'])} env steps/s, "
+            f"{_pair(a['sps'] / b['sps'], a['cpu_sps'] / b['cpu_sps'])} its peer {b['env_id']} "
+            f"({_fmt_rate(b['sps'])}/s). configs/{algo}.yml as `hps-gym train` builds it runs "
+            f"at {_pair(c['vs_a'], c['cpu_vs_a'])} (a), with {c['cars']} cars and "
             f"{c['grads_per_1k']:.1f} gradient steps per 1k env steps against "
-            f"{a['grads_per_1k']:.1f} for (a)). Against (c): {knobs}. Fastest row: "
-            f"{best['label']}, {best['vs_a']:.2f}x (a) at {best['grads_per_1k']:.1f} gradient "
+            f"{a['grads_per_1k']:.1f} for (a). Against (c): {knobs}. Fastest row: "
+            f"{best['label']}, {best['vs_a']:.2f}x (a), at {best['grads_per_1k']:.1f} gradient "
             "steps per 1k env steps.")
-    return out
+    noise = spread_line(rows)
+    return out + ([noise] if noise else [])
 
 
 TRAINING_HOW = """\

@@ -128,7 +128,9 @@ def test_training_table_is_computed_from_the_measurements(bench, quick_training)
         a, b = (next(r for r in rows if r["algo"] == p["algo"].lower() and r["group"] == g)
                 for g in "ab")
         assert p["(a) / (b)"] == f"{a['sps'] / b['sps']:.2f}x"
-        assert f"{a['sps'] / b['sps']:.2f}x its peer {b['env_id']}" in text
+        pair = f"{a['sps'] / b['sps']:.2f}x (CPU {a['cpu_sps'] / b['cpu_sps']:.2f}x)"
+        assert p["(a) / (b) in CPU time"] == f"{a['cpu_sps'] / b['cpu_sps']:.2f}x"
+        assert f"{pair} its peer {b['env_id']}" in text
 
 
 def test_training_setups_apply_their_overrides(quick_training):
@@ -159,6 +161,20 @@ def test_ratios_follow_the_numbers(bench):
     assert [r["vs_a"] for r in rows] == pytest.approx([1.0, 2.0, 4.0])
     assert [r["cpu_vs_a"] for r in rows] == pytest.approx([1.0, 4.0, 6.0])
     assert "| PPO | 500 | CartPole-v1 | 1,000 | 0.50x | 0.25x |" in bench.peer_table(rows)
+    assert bench.spread_line(rows) is None  # one round
+
+
+def test_rounds_give_medians_and_their_spread(bench):
+    setup = bench.TrainSetup("ppo", "a")
+    common = {"load": 1.0, "cars": 8, "threads": 1, "net": "64-64", "batch": 64,
+              "grads_per_1k": 1.0}
+    runs = [{"steps": 1000, "wall": w, "cpu": c, **common} for w, c in ((1.0, 1.0), (2.0, 1.25))]
+    row = bench.add_ratios([bench.summarise(setup, runs)])[0]
+    assert (row["sps"], row["sps_min"], row["sps_max"]) == (750.0, 500.0, 1000.0)
+    assert (row["cpu_sps_min"], row["cpu_sps_max"]) == (800.0, 1000.0)
+    line = bench.spread_line([row])
+    assert "by 100% in the median row" in line and "by 25% in the median row" in line
+    assert "500-1,000" in "\n".join(bench.training_table([row]))
 
 
 def test_env_benchmark_doc_keeps_the_training_section(bench, tmp_path, monkeypatch):
