@@ -109,3 +109,30 @@ def test_a_randomized_agent_names_no_plant():
     assert "plant" not in kw and "road" not in kw and kw["strut_pressure"] is True
     assert cfg.eval["scenarios"] == "suite" and "reward" not in cfg.env_kwargs
     assert math.isclose(cfg.n_envs / cfg.randomize["n_plants"], 2)
+
+
+def _ttq():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "time_to_quality.py"
+    spec = importlib.util.spec_from_file_location("time_to_quality", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_time_to_quality_bar_is_the_best_law_per_plant_and_the_first_crossing():
+    ttq = _ttq()
+    scores = {"paper": {"passive": 0.0, "best_passive": 30.0, "hybrid": 35.0, "add": 40.0},
+              "field": {"passive": 0.0, "best_passive": 10.0, "hybrid": 44.0, "add": 20.0}}
+    bar = ttq.bars(scores)
+    assert bar["best_law"] == {"paper": "add", "field": "hybrid"}
+    assert bar["best_classical"] == pytest.approx(42.0)
+    assert bar["every"]["hybrid"] == pytest.approx(39.5)
+    curve = {"name": "r", "algo": "td3", "seed": 0, "wall": np.array([0.0, 60.0, 120.0, 180.0]),
+             "steps": np.array([0, 1e5, 2e5, 3e5]), "objective": np.array([-5.0, 43.0, 41.0, 50.0])}
+    assert ttq.time_to(curve, 42.0) == (60.0, 1e5)
+    assert all(math.isnan(x) for x in ttq.time_to(curve, 60.0))
+    text = ttq.table([curve], bar)
+    assert "| r | td3 | 0 | 300,000 | 3.0 | +50.00 | 300,000 | 3.0 | 1.0 | 1.0 | 100,000 |" in text
