@@ -20,6 +20,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import (
     DummyVecEnv,
     VecEnv,
+    VecFrameStack,
     VecMonitor,
     VecNormalize,
 )
@@ -70,7 +71,8 @@ def make_vec_env(cfg: TrainConfig, seed: int, n_envs: int | None = None,
         kind: ``"batched"`` or ``"dummy"`` (default ``cfg.vec_env``).
 
     Returns:
-        A VecMonitor-wrapped VecEnv, seeded.
+        A VecMonitor-wrapped VecEnv (in a VecFrameStack when ``cfg.frame_stack`` > 1),
+        seeded.
     """
     n = cfg.n_envs if n_envs is None else n_envs
     variants = variant_kwargs(cfg)
@@ -78,6 +80,8 @@ def make_vec_env(cfg: TrainConfig, seed: int, n_envs: int | None = None,
     parts = [_one_vec_env(kw, per, kind or cfg.vec_env) for kw in variants]
     venv = parts[0] if len(parts) == 1 else ConcatVecEnv(parts)
     venv = VecMonitor(venv)
+    if cfg.frame_stack > 1:
+        venv = VecFrameStack(venv, cfg.frame_stack)
     venv.seed(seed)
     return venv
 

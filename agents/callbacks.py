@@ -209,6 +209,7 @@ class TrainingCallback(BaseCallback):
         self.best_reward = best_reward
         self.on_validation = tuple(on_validation)
         self.passive: dict[str, np.ndarray] | None = None
+        self._stack: Any = None
         self._t0 = 0.0
         self._last_eval = 0
         self._last_ckpt = 0
@@ -242,7 +243,10 @@ class TrainingCallback(BaseCallback):
             self.evaluate()
 
     def act(self, obs: np.ndarray) -> np.ndarray:
-        """The current policy on raw observations (normalised with the current stats)."""
+        """The current policy on raw observations (stacked as in training, normalised
+        with the current stats)."""
+        if self._stack is not None:
+            obs = self._stack(obs)
         venv = self.model.get_vec_normalize_env()
         if venv is not None:
             obs = venv.normalize_obs(obs)
@@ -253,6 +257,7 @@ class TrainingCallback(BaseCallback):
         """Validate, log a curve row, and keep the best model (by the mean validation
         objective: :func:`objective_score` against the passive strut, per episode)."""
         assert self.passive is not None
+        self._stack = _frame_stack(self.model)
         m = rollout_metrics(self.scenarios, self.act)
         p = self.passive
         row = {
@@ -277,6 +282,20 @@ class TrainingCallback(BaseCallback):
         for hook in self.on_validation:
             hook(dict(row))
         return row
+
+
+def _frame_stack(model: Any) -> Any:
+    """A fresh observation stacker matching the model's VecFrameStack, or None."""
+    from stable_baselines3.common.vec_env import VecFrameStack
+
+    from .pretrained import FrameStack
+
+    env = model.get_env()
+    while env is not None:
+        if isinstance(env, VecFrameStack):
+            return FrameStack(env.stacked_obs.n_stack)
+        env = getattr(env, "venv", None)
+    return None
 
 
 def _ep_mean(model: Any) -> float:

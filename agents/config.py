@@ -147,6 +147,10 @@ class TrainConfig:
     env_variants: list[dict[str, Any]] = field(default_factory=list)
     """Optional list of env keyword sets (e.g. axle and load) merged over ``env_kwargs``;
     the parallel envs are split evenly between them. Empty: one variant."""
+    frame_stack: int = 1
+    """Observation history: the policy sees the last ``frame_stack`` observations side
+    by side (SB3's VecFrameStack, oldest first; zeros before the episode's first step);
+    the exported policy stacks them itself. 1 = the current observation only."""
     randomize: dict[str, Any] = field(default_factory=dict)
     """Domain randomisation (:data:`RANDOMIZE_KEYS`): ``n_plants`` plants drawn once per
     run (seed ``randomize.seed``, default the run's seed) from the given distributions,
@@ -401,6 +405,7 @@ def validate(entry: Mapping[str, Any]) -> TrainConfig:
     cfg.checkpoint_freq = _int("checkpoint_freq", cfg.checkpoint_freq, 1)
     cfg.seed = _int("seed", cfg.seed, 0)
     cfg.torch_threads = _int("torch_threads", cfg.torch_threads, 1)
+    cfg.frame_stack = _int("frame_stack", cfg.frame_stack, 1)
     cfg.verbose = _int("verbose", cfg.verbose, 0)
     if cfg.vec_env not in VEC_ENVS:
         raise ConfigError(f"vec_env={cfg.vec_env!r} is not one of {list(VEC_ENVS)}")

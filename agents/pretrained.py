@@ -42,6 +42,42 @@ _ACTS = {
 }
 
 
+class FrameStack:
+    """The last ``n`` observations of each batch row side by side, oldest first, as SB3's
+    VecFrameStack builds them: zeros before an episode's first observation.
+
+    Call it once per step with the new observations; rows whose ``episode_start`` is
+    True (and every row on the first call, or when the batch size changes) start from
+    zeros. :meth:`reset` forgets the history.
+    """
+
+    def __init__(self, n: int) -> None:
+        if int(n) != n or n < 1:
+            raise ValueError(f"frame_stack={n!r} must be a positive integer")
+        self.n = int(n)
+        self._buf: np.ndarray | None = None
+
+    def reset(self) -> None:
+        """Forget the history (the next call starts every row from zeros)."""
+        self._buf = None
+
+    def __call__(self, observation: np.ndarray, episode_start: Any = None) -> np.ndarray:
+        """The stacked observations: (n * d,) for one observation (d,), else (m, n * d)."""
+        obs = np.asarray(observation, dtype=np.float32)
+        single = obs.ndim == 1
+        x = obs.reshape(1, -1) if single else obs
+        d = x.shape[1]
+        if self._buf is None or self._buf.shape != (x.shape[0], d * self.n):
+            self._buf = np.zeros((x.shape[0], d * self.n), dtype=np.float32)
+        else:
+            self._buf = np.roll(self._buf, -d, axis=1)
+            if episode_start is not None:
+                self._buf[np.asarray(episode_start, dtype=bool).reshape(-1)] = 0.0
+        self._buf[:, -d:] = x
+        out = self._buf.copy()
+        return out[0] if single else out
+
+
 class ExportedPolicy:
     """A deterministic MLP policy with its observation normaliser, in numpy.
 
@@ -57,12 +93,16 @@ class ExportedPolicy:
         high: Action upper bound.
         env_kwargs: The env keywords the agent was trained for.
         meta: The rest of ``agent.yml`` (config, seed, training time, command).
+        frame_stack: Observations the network sees side by side (1: the current one).
+            With more, the policy keeps the history itself: call :meth:`reset` (or pass
+            ``episode_start``) when a new episode starts.
     """
 
     def __init__(self, layers: list[tuple[np.ndarray, np.ndarray]], activations: list[str],
                  output: str, obs_mean: np.ndarray | None, obs_var: np.ndarray | None,
                  clip_obs: float, epsilon: float, low: np.ndarray, high: np.ndarray,
-                 env_kwargs: dict[str, Any], meta: dict[str, Any] | None = None) -> None:
+                 env_kwargs: dict[str, Any], meta: dict[str, Any] | None = None,
+                 frame_stack: int = 1) -> None:
         if len(layers) != len(activations):
             raise ValueError("one activation per layer")
         bad = [a for a in activations if a not in _ACTS]
@@ -80,6 +120,13 @@ class ExportedPolicy:
         self.env_kwargs = dict(env_kwargs)
         self.meta = dict(meta or {})
         self.name = str(self.meta.get("name", "agent"))
+        self.frame_stack = int(frame_stack)
+        self._stack = FrameStack(self.frame_stack) if self.frame_stack > 1 else None
+
+    def reset(self) -> None:
+        """Forget the observation history (a no-op without frame stacking)."""
+        if self._stack is not None:
+            self._stack.reset()
 
     def __repr__(self) -> str:
         sizes = [w.shape[0] for w, _ in self.layers]
@@ -87,8 +134,8 @@ class ExportedPolicy:
 
     @property
     def obs_dim(self) -> int:
-        """Length of the observation vector the policy expects."""
-        return self.layers[0][0].shape[1]
+        """Length of the env's observation vector the policy expects."""
+        return self.layers[0][0].shape[1] // self.frame_stack
 
     def normalize(self, obs: np.ndarray) -> np.ndarray:
         """Raw observations -> the normalised float32 input of the network."""
@@ -111,7 +158,8 @@ class ExportedPolicy:
         Args:
             observation: One observation (obs_dim,) or a batch (n, obs_dim).
             state: Ignored (not recurrent).
-            episode_start: Ignored.
+            episode_start: With frame stacking: per row, whether this observation starts
+                an episode (its history restarts from zeros); otherwise ignored.
             deterministic: Ignored: the exported policy is always deterministic.
 
         Returns:
@@ -119,6 +167,8 @@ class ExportedPolicy:
         """
         obs = np.asarray(observation)
         single = obs.ndim == 1
+        if self._stack is not None:
+            obs = self._stack(obs, episode_start)
         x = self.normalize(obs.reshape(1, -1) if single else obs)
         y = self.forward(x)
         if self.output == "tanh":
@@ -175,7 +225,7 @@ def actor_layers(model: Any) -> tuple[list[tuple[np.ndarray, np.ndarray]], list[
 
 
 def export_policy(model: Any, vecnormalize: Any, out_dir: str | Path, env_kwargs: dict[str, Any],
-                  meta: dict[str, Any]) -> Path:
+                  meta: dict[str, Any], frame_stack: int = 1) -> Path:
     """Write ``policy.npz`` and ``agent.yml`` of a trained model into ``out_dir``.
 
     Args:
@@ -184,6 +234,7 @@ def export_policy(model: Any, vecnormalize: Any, out_dir: str | Path, env_kwargs
         out_dir: Target folder (created).
         env_kwargs: Env keywords the agent runs with (without a road).
         meta: Extra plain data for ``agent.yml`` (config, seed, timing, command).
+        frame_stack: Observations the network sees side by side (the config's).
 
     Returns:
         The folder.
@@ -211,6 +262,7 @@ def export_policy(model: Any, vecnormalize: Any, out_dir: str | Path, env_kwargs
         "normalize_obs": bool(norm),
         "clip_obs": float(vecnormalize.clip_obs) if norm else 10.0,
         "epsilon": float(vecnormalize.epsilon) if norm else 1e-8,
+        "frame_stack": int(frame_stack),
         "env_kwargs": env_kwargs,
         **meta,
     }
@@ -244,11 +296,12 @@ def load_exported(folder: str | Path) -> ExportedPolicy:
         mean = data["obs_mean"] if info["normalize_obs"] else None
         var = data["obs_var"] if info["normalize_obs"] else None
         low, high = data["low"], data["high"]
-    meta = {k: v for k, v in info.items() if k not in ("activations", "output", "env_kwargs")}
+    meta = {k: v for k, v in info.items()
+            if k not in ("activations", "output", "env_kwargs", "frame_stack")}
     meta["name"] = folder.parent.name if folder.name == "export" else folder.name
     return ExportedPolicy(layers, info["activations"], info["output"], mean, var,
                           info["clip_obs"], info["epsilon"], low, high,
-                          info.get("env_kwargs") or {}, meta)
+                          info.get("env_kwargs") or {}, meta, int(info.get("frame_stack", 1)))
 
 
 def load(path: str | Path) -> ExportedPolicy:

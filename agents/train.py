@@ -337,7 +337,8 @@ def finish(run_dir: Path, cfg: TrainConfig, model: Any, callback: Any,
         else ""
     meta = {"name": f"{cfg.algo}", "algo": cfg.algo, "seed": cfg.seed, "command": command,
             "training": summary, "config": cfg.to_dict()}
-    export_policy(best_model, best_norm, run_dir / "export", shipped_env_kwargs(cfg), meta)
+    export_policy(best_model, best_norm, run_dir / "export", shipped_env_kwargs(cfg), meta,
+                  frame_stack=cfg.frame_stack)
     return summary
 
 

@@ -176,6 +176,8 @@ def run_agent(case: Case, policy: Any, passive_return: float | None = None) -> A
         if abs(j - passive_return) > 1e-9 * max(1.0, abs(passive_return)):
             raise SystemExit(f"{case.name}: the passive strut scores {j!r} in the env of "
                              f"{sc.env_kwargs}, not the scenario's {passive_return!r}")
+    if callable(getattr(policy, "reset", None)):
+        policy.reset()  # an agent that keeps an observation history starts from rest
     return rollout(sc, policy=lambda obs: policy.predict(obs)[0])
 
 

@@ -136,3 +136,47 @@ def test_time_to_quality_bar_is_the_best_law_per_plant_and_the_first_crossing():
     assert all(math.isnan(x) for x in ttq.time_to(curve, 60.0))
     text = ttq.table([curve], bar)
     assert "| r | td3 | 0 | 300,000 | 3.0 | +50.00 | 300,000 | 3.0 | 1.0 | 1.0 | 100,000 |" in text
+
+
+def test_frame_stack_matches_sb3_vecframestack_across_resets():
+    from stable_baselines3.common.vec_env import VecFrameStack
+
+    from agents.build import make_vec_env
+    from agents.pretrained import FrameStack
+
+    cfg = load_config(data={"algo": "td3", "n_timesteps": 100, "n_envs": 3,
+                            "env_kwargs": {"duration": 0.05}})
+    raw = make_vec_env(cfg, seed=0)
+    stacked = VecFrameStack(make_vec_env(cfg, seed=0), 3)
+    mine = FrameStack(3)
+    got = mine(raw.reset())
+    assert np.array_equal(got, stacked.reset())
+    rng = np.random.default_rng(0)
+    crossed = False
+    for _ in range(12):  # 5-step episodes: crosses two autoresets
+        a = rng.uniform(-1, 1, (3, 1)).astype(np.float32)
+        o_raw, _, d_raw, _ = raw.step(a)
+        o_st, _, d_st, infos = stacked.step(a)
+        assert np.array_equal(d_raw, d_st)
+        got = mine(o_raw, episode_start=d_raw)
+        assert np.array_equal(got, o_st)
+        crossed |= bool(d_raw.any())
+    assert crossed
+
+
+def test_exported_policy_with_frame_stack_keeps_and_resets_its_history(tmp_path):
+    from agents.pretrained import ExportedPolicy
+
+    d, k = 2, 3
+    w = np.arange(d * k, dtype=np.float32).reshape(1, d * k)
+    pol = ExportedPolicy([(w, np.zeros(1, np.float32))], ["identity"], "clip", None, None,
+                         10.0, 1e-8, np.array([-1e9], np.float32), np.array([1e9], np.float32),
+                         {}, frame_stack=k)
+    assert pol.obs_dim == d
+    o1, o2 = np.array([1.0, 2.0]), np.array([3.0, 4.0])
+    a1 = pol.predict(o1)[0]
+    assert a1[0] == pytest.approx(float(w[0, 4:] @ o1))  # zeros before the first step
+    a2 = pol.predict(o2)[0]
+    assert a2[0] == pytest.approx(float(w[0, 2:4] @ o1 + w[0, 4:] @ o2))
+    pol.reset()
+    assert pol.predict(o2)[0][0] == pytest.approx(float(w[0, 4:] @ o2))

@@ -171,10 +171,19 @@ def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = Non
             knows = _agent_knows(kwargs, getattr(obj, "meta", None) or {})
             if trained:
                 knows += f"; trained for another reward ({_short(trained)})"
-            return Policy(f"agent:{name}", f"agent {name}", lambda env, o=obj: o,
+            return Policy(f"agent:{name}", f"agent {name}", lambda env, o=obj: _fresh(o),
                           env_kwargs=kwargs, knows=knows, kind="agent")
     _note(f"agent {spec!r} could not be loaded ({'; '.join(errors)}); skipping")
     return None
+
+
+def _fresh(policy: Any) -> Any:
+    """The policy with its observation history (if it keeps one) forgotten: every group
+    of episodes starts from rest."""
+    reset = getattr(policy, "reset", None)
+    if callable(reset):
+        reset()
+    return policy
 
 
 def _agent_knows(kwargs: dict[str, Any], meta: Mapping[str, Any]) -> str:
