@@ -25,12 +25,12 @@ from typing import Any
 import numpy as np
 import yaml
 
-__all__ = ["PRETRAINED_DIR", "DEFAULT_AGENT", "ExportedPolicy", "available", "export_policy",
-           "load", "load_pretrained"]
+__all__ = ["PRETRAINED_DIR", "DEFAULT_AGENT", "ExportedPolicy", "FrameStack", "available",
+           "export_policy", "load", "load_pretrained"]
 
 PRETRAINED_DIR = Path(__file__).resolve().parent / "pretrained"
 """Folder of the shipped agents (one sub-folder each)."""
-DEFAULT_AGENT = "td3-long"
+DEFAULT_AGENT = "sensors-v2"
 """Name of the agent ``load_pretrained()`` returns."""
 
 _ACTS = {

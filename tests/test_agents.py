@@ -206,6 +206,7 @@ def test_shipped_agent_runs_on_any_road():
         env = gym.make("HPSQuarterCar-v0", **{**policy.env_kwargs, "road": road,
                                                "duration": 1.0})
         obs, _ = env.reset(seed=0)
+        policy.reset()  # a policy with an observation history starts each episode afresh
         done = False
         while not done:
             action, _ = policy.predict(obs, state=None, episode_start=None, deterministic=True)
@@ -229,6 +230,21 @@ def test_shipped_agent_in_the_evaluation_harness():
     assert all(np.isfinite(r["aw_rms"]) and np.isfinite(r["return"]) for r in agent)
     # the shipped agent rides more comfortably than the paper's passive strut
     assert np.mean([r["aw_rms"] for r in agent]) < np.mean([r["aw_rms"] for r in ref])
+
+
+def test_the_default_agent_is_the_v2_sensors_agent_and_v2_agents_name_no_plant():
+    from agents import load_pretrained
+    from agents.pretrained import available
+
+    assert {"sensors-v2", "preview-v2", "td3-long", "td3"} <= set(available())
+    default = load_pretrained()
+    assert default.name == "sensors-v2"
+    for name in ("sensors-v2", "preview-v2"):
+        p = load_pretrained(name)
+        assert "plant" not in p.env_kwargs and "reward" not in p.env_kwargs
+        assert p.env_kwargs["strut_pressure"] is True
+        assert p.meta["config"]["randomize"]["n_plants"] == 32
+    assert load_pretrained("preview-v2").env_kwargs["preview"] == [0.0, 0.05, 0.1, 0.15, 0.2]
 
 
 def test_shipped_agents_and_exports_name_their_plant():

@@ -28,7 +28,7 @@ from hps_gym.analysis.rollout import Policy
 
 __all__ = ["agent_policy", "classical_policies", "evaluate", "main"]
 
-DEFAULT_AGENTS = ("td3-long", "td3")
+DEFAULT_AGENTS = ("sensors-v2", "preview-v2", "td3-long")
 """The shipped agents the main job evaluates (when an entry point can load them)."""
 NOMINAL_LOAD = "full"
 """Payload of the load-blind law's strut model: the paper's design case."""
