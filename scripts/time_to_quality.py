@@ -111,7 +111,7 @@ def plot(curves: Sequence[dict[str, Any]], bar: dict[str, Any], path: Path) -> N
     for ax, algo in zip(axes[0], algos):
         for c in curves:
             if c["algo"] == algo:
-                ax.plot(c["wall"] / 60.0, c["objective"], marker=".", label=f"seed {c['seed']}")
+                ax.plot(c["wall"] / 60.0, c["objective"], marker=".", label=c["name"])
         ax.axhline(bar["best_classical"], color="k", ls="--", lw=1,
                    label=f"best classical ({bar['best_classical']:+.1f})")
         if "best_passive" in bar["every"]:
@@ -119,6 +119,9 @@ def plot(curves: Sequence[dict[str, Any]], bar: dict[str, Any], path: Path) -> N
                        label=f"best fixed opening ({bar['every']['best_passive']:+.1f})")
         ax.axhline(0.0, color="grey", lw=0.8)
         ax.set_title(algo.upper())
+        top = max([bar["best_classical"], *(float(c["objective"].max()) for c in curves
+                                            if c["objective"].size)])
+        ax.set_ylim(-10.0, top + 5.0)  # the first validations (often far below) are cut
         ax.set_xlabel("training wall time [min]")
         ax.legend(fontsize=7)
     axes[0][0].set_ylabel("validation objective [% vs passive]")

@@ -212,8 +212,11 @@ def test_add_agents_adds_scored_rows_without_touching_the_others(tmp_path):
     meta = json.loads((data / optimal_ceiling.META_NAME).read_text())
     assert {k: meta[k] for k in ("command", "code_version", "scenarios")} == {
         k: old_meta[k] for k in ("command", "code_version", "scenarios")}
-    (added,) = meta["additions"]
+    *earlier, added = meta["additions"]
     assert added["controllers"] == [key] and "--add-agents" in added["command"]
+    # earlier additions keep their other rows and give up the replaced controller
+    assert [c for a in earlier for c in a["controllers"]] == [
+        c for a in old_meta.get("additions", []) for c in a["controllers"] if c != key]
     md = (out / "ceiling.md").read_text()
     header = optimal_ceiling.provenance(md)
     assert (header["command"], header["version"]) == (meta["command"], meta["code_version"])
