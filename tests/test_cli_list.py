@@ -27,7 +27,10 @@ def test_list_shows_presets_plants_roads_agents_and_configs(capsys) -> None:
     for kind in roads.REQUIRED_KEYS:
         assert f"\n  {kind} " in out
     assert "required: class, speed;" in out and "dx=0.05" in out
-    assert "shipped agents:\n  td3 " in out and "load_pretrained('td3')" in out
+    agents_section = out.split("shipped agents:\n", 1)[1].split("\n\n", 1)[0]
+    for name in ("sensors-v2", "preview-v2", "td3-long", "td3"):
+        assert f"  {name} " in agents_section and f"load_pretrained({name!r})" in out
+    assert "validation objective +39.3 % vs passive" in agents_section
     assert "configs/td3.yml" in out and "configs/search/ppo.yml" in out
 
 

@@ -28,7 +28,7 @@ assert action.shape == (1,) and -1 <= action[0] <= 1
 from hps_gym_agents import config, train
 assert train.load_config is config.load_config
 from hps_gym import listing
-assert listing.sections()["shipped agents"][0][0] == "td3"
+assert {"td3", "sensors-v2"} <= {n for n, _ in listing.sections()["shipped agents"]}
 print(hps_gym_agents.__file__)
 """
 
