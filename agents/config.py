@@ -492,21 +492,27 @@ def _check_randomize(value: Any, cfg: TrainConfig) -> dict[str, Any]:
     from hps_gym import params
 
     for key, options in (("plant", params.PLANTS), ("axle", params.AXLES)):
-        values = out[key] if isinstance(out[key], list) else [out[key]]
-        bad = [v for v in values if v not in options]
-        if bad or isinstance(out[key], Mapping):
+        if isinstance(out[key], Mapping) or any(v not in options for v in _values(out[key])):
             raise ConfigError(f"randomize.{key}={out[key]!r}: choose from {list(options)}")
-    for key, lo, hi in (("load", 0.0, 1.0), ("tire_stiffness", 0.0, math.inf),
-                        ("gas_volume", 0.0, math.inf), ("valve_tau", 0.0, math.inf)):
-        value = out[key]
-        values = value if isinstance(value, list) else list(value.values())[0] \
-            if isinstance(value, Mapping) else [value]
-        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and
-                   (lo <= v <= hi if key in ("load", "valve_tau") else lo < v < hi)
-                   for v in values):
-            raise ConfigError(f"randomize.{key}={value!r} must lie in "
+    for key, closed in (("load", True), ("tire_stiffness", False), ("gas_volume", False),
+                        ("valve_tau", True)):
+        hi = 1.0 if key == "load" else math.inf
+        ok = all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                 and (0.0 <= v <= hi if closed else 0.0 < v < hi) for v in _values(out[key]))
+        if not ok:
+            raise ConfigError(f"randomize.{key}={out[key]!r} must lie in "
                               f"{'[0, 1]' if key == 'load' else '(0, inf)'}")
     return out
+
+
+def _values(spec: Any) -> list[Any]:
+    """The values a distribution spec can take at its ends: a list's items, a range's
+    bounds, or the fixed value."""
+    if isinstance(spec, list):
+        return spec
+    if isinstance(spec, Mapping):
+        return list(next(iter(spec.values())))
+    return [spec]
 
 
 def _draw(rng: Any, value: Any) -> Any:
