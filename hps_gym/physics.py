@@ -46,6 +46,7 @@ from hps_gym.roads import (
     sine_tire_from_phase,
     tire_road_eval,
 )
+from hps_gym.streaming import sos_block_flat
 
 # Indices of the packed parameter vector (see pack_params).
 (MB, MA, KT, CT, W, PS, VS, AB, NPOLY, VMIN, KD, A2, CF, XB, XR, KS, CS, IMB, IMA, LVS, LVMIN,
@@ -215,6 +216,78 @@ def valve_step(area, cmd, alpha, max_da):
     return area + d
 
 
+@njit(cache=True, inline="always")
+def _advance_car(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof, i,
+                 coef, c0, n_sos, zi, z0, b0):
+    """Advance car i by nsub RK4 steps (see :func:`_advance`) and weight its body
+    acceleration at every RK4 step with ``n_sos`` second-order sections.
+
+    The weighted signal samples the body acceleration at the start of each RK4
+    step (time t + j h, with the orifice area held over that step): the samples
+    :func:`simulate` returns at the same times. ``coef`` holds the sections from
+    index ``c0`` and ``zi`` their state from index ``z0``
+    (:func:`hps_gym.streaming.sos_step_flat`); the nsub samples are collected in
+    ``zi[b0:b0 + nsub]`` and filtered as one block
+    (:func:`hps_gym.streaming.sos_block_flat`). ``n_sos = 0`` filters nothing.
+
+    Returns:
+        (sum of the squared weighted samples [m^2/s^4], the last weighted sample [m/s^2]).
+    """
+    hh = 0.5 * h
+    h6 = h / 6.0
+    aw2 = 0.0
+    aw = 0.0
+    zb, za, vb, va = s[i, 0], s[i, 1], s[i, 2], s[i, 3]
+    a = area[i]
+    kind = kinds[i]
+    sine = kind == SINE
+    sn, cs, cr, sr = 0.0, 1.0, 1.0, 0.0
+    if sine:
+        sn, cs = sine_phase(rps, i, t[i])
+        cr, sr = sine_rotation(rps, i, hh)
+        q0, dq0 = sine_tire_from_phase(rps, i, sn, cs)
+    else:
+        q0, dq0 = tire_road_eval(kind, rps, i, prof, t[i])
+    for j in range(nsub):
+        a = valve_step(a, cmd[i], alpha, max_da)
+        ir, ic = orifice_factors(pv, i, a)
+        if sine:
+            sn, cs = sine_rotate(sn, cs, cr, sr)
+            qm, dqm = sine_tire_from_phase(rps, i, sn, cs)
+            sn, cs = sine_rotate(sn, cs, cr, sr)
+            q1, dq1 = sine_tire_from_phase(rps, i, sn, cs)
+        else:
+            tj = t[i] + j * h
+            qm, dqm = tire_road_eval(kind, rps, i, prof, tj + hh)
+            q1, dq1 = tire_road_eval(kind, rps, i, prof, tj + h)
+        ab1, aa1 = accelerations(pv, i, zb, za, vb, va, ir, ic, q0, dq0)
+        if n_sos > 0:
+            zi[b0 + j] = ab1
+        vb2 = vb + hh * ab1
+        va2 = va + hh * aa1
+        ab2, aa2 = accelerations(pv, i, zb + hh * vb, za + hh * va, vb2, va2, ir, ic, qm, dqm)
+        vb3 = vb + hh * ab2
+        va3 = va + hh * aa2
+        ab3, aa3 = accelerations(pv, i, zb + hh * vb2, za + hh * va2, vb3, va3, ir, ic,
+                                 qm, dqm)
+        vb4 = vb + h * ab3
+        va4 = va + h * aa3
+        ab4, aa4 = accelerations(pv, i, zb + h * vb3, za + h * va3, vb4, va4, ir, ic, q1, dq1)
+        zb += h6 * (vb + 2.0 * vb2 + 2.0 * vb3 + vb4)
+        za += h6 * (va + 2.0 * va2 + 2.0 * va3 + va4)
+        vb += h6 * (ab1 + 2.0 * ab2 + 2.0 * ab3 + ab4)
+        va += h6 * (aa1 + 2.0 * aa2 + 2.0 * aa3 + aa4)
+        q0, dq0 = q1, dq1
+    s[i, 0], s[i, 1], s[i, 2], s[i, 3] = zb, za, vb, va
+    area[i] = a
+    if n_sos > 0:
+        sos_block_flat(coef, c0, n_sos, zi, z0, zi, b0, nsub)
+        for j in range(nsub):
+            aw = zi[b0 + j]
+            aw2 += aw * aw
+    return aw2, aw
+
+
 def _advance(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof):
     """Advance every car of s (N, 4) by nsub RK4 steps of h [s] from its time t[i] [s].
 
@@ -232,50 +305,10 @@ def _advance(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof):
     grows about linearly with nsub (about 1e-15 at nsub = 10, 1e-13 at 1000,
     5e-13 at 10000: always far below the integration error).
     """
-    hh = 0.5 * h
-    h6 = h / 6.0
     for i in range(s.shape[0]):
-        zb, za, vb, va = s[i, 0], s[i, 1], s[i, 2], s[i, 3]
-        a = area[i]
-        kind = kinds[i]
-        sine = kind == SINE
-        sn, cs, cr, sr = 0.0, 1.0, 1.0, 0.0
-        if sine:
-            sn, cs = sine_phase(rps, i, t[i])
-            cr, sr = sine_rotation(rps, i, hh)
-            q0, dq0 = sine_tire_from_phase(rps, i, sn, cs)
-        else:
-            q0, dq0 = tire_road_eval(kind, rps, i, prof, t[i])
-        for j in range(nsub):
-            a = valve_step(a, cmd[i], alpha, max_da)
-            ir, ic = orifice_factors(pv, i, a)
-            if sine:
-                sn, cs = sine_rotate(sn, cs, cr, sr)
-                qm, dqm = sine_tire_from_phase(rps, i, sn, cs)
-                sn, cs = sine_rotate(sn, cs, cr, sr)
-                q1, dq1 = sine_tire_from_phase(rps, i, sn, cs)
-            else:
-                tj = t[i] + j * h
-                qm, dqm = tire_road_eval(kind, rps, i, prof, tj + hh)
-                q1, dq1 = tire_road_eval(kind, rps, i, prof, tj + h)
-            ab1, aa1 = accelerations(pv, i, zb, za, vb, va, ir, ic, q0, dq0)
-            vb2 = vb + hh * ab1
-            va2 = va + hh * aa1
-            ab2, aa2 = accelerations(pv, i, zb + hh * vb, za + hh * va, vb2, va2, ir, ic, qm, dqm)
-            vb3 = vb + hh * ab2
-            va3 = va + hh * aa2
-            ab3, aa3 = accelerations(pv, i, zb + hh * vb2, za + hh * va2, vb3, va3, ir, ic,
-                                     qm, dqm)
-            vb4 = vb + h * ab3
-            va4 = va + h * aa3
-            ab4, aa4 = accelerations(pv, i, zb + h * vb3, za + h * va3, vb4, va4, ir, ic, q1, dq1)
-            zb += h6 * (vb + 2.0 * vb2 + 2.0 * vb3 + vb4)
-            za += h6 * (va + 2.0 * va2 + 2.0 * va3 + va4)
-            vb += h6 * (ab1 + 2.0 * ab2 + 2.0 * ab3 + ab4)
-            va += h6 * (aa1 + 2.0 * aa2 + 2.0 * aa3 + aa4)
-            q0, dq0 = q1, dq1
-        s[i, 0], s[i, 1], s[i, 2], s[i, 3] = zb, za, vb, va
-        area[i] = a
+        row = pv[i]  # no filter (n_sos = 0): any float64 row stands in for its arrays
+        _advance_car(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof, i,
+                     row, 0, 0, row, 0, 0)
 
 
 advance = njit(cache=True)(_advance)
@@ -292,6 +325,26 @@ def advance_parallel(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, pr
         b = (c + 1) * n // n_chunks
         advance(pv[a:b], s[a:b], t[a:b], h, nsub, area[a:b], cmd[a:b], alpha, max_da,
                 kinds[a:b], rps[a:b], prof)
+
+
+@njit(cache=True)
+def advance_weighted(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof,
+                     coef, c0, n_sos, work, z0, col_ms, col_last, col_buf):
+    """:func:`advance`, with the body acceleration of every RK4 step weighted on the way.
+
+    Car i's filter state is ``work[i, z0:z0 + 2 n_sos]`` (the sections are ``coef``
+    from ``c0``, :func:`hps_gym.streaming.sos_step_flat`) and ``work[i, col_buf:col_buf
+    + nsub]`` its scratch for the step's samples; the mean square of its
+    ``nsub`` weighted samples goes to ``work[i, col_ms]`` [m^2/s^4] and the last
+    sample to ``work[i, col_last]`` [m/s^2]. With the ISO 2631-1 Wk sections at the
+    RK4 rate 1 / h this is the comfort signal of the reward, sampled at the
+    integration step (the env's kernel, :mod:`hps_gym.envs.core`).
+    """
+    for i in range(s.shape[0]):
+        aw2, aw = _advance_car(pv, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof,
+                               i, coef, c0, n_sos, work[i], z0, col_buf)
+        work[i, col_ms] = aw2 / nsub
+        work[i, col_last] = aw
 
 
 @njit(cache=True)
@@ -412,5 +465,5 @@ def _area_schedule(cars, orifice_area, n_out: int) -> np.ndarray:
     return a
 
 
-# physics kernels inline hps_gym.roads: recompile them when roads.py changes too.
-bind_caches(globals(), __name__, ("hps_gym.roads",))
+# physics kernels inline hps_gym.roads and hps_gym.streaming: recompile them when those change.
+bind_caches(globals(), __name__, ("hps_gym.roads", "hps_gym.streaming"))

@@ -14,10 +14,13 @@ returned in ``info["reward_<term>"]``)::
 
 with, at the end of the step (time t_{k+1}):
 
-* ``comfort  = -w_comfort   (a_w / a_ref)^2`` - ride comfort first: a_w [m/s^2] is
-  the body acceleration weighted with ISO 2631-1 Wk by the streaming filter
+* ``comfort  = -w_comfort   mean(a_w^2) / a_ref^2`` - ride comfort first: a_w [m/s^2]
+  is the body acceleration weighted with ISO 2631-1 Wk by the streaming filter
   (:mod:`hps_gym.streaming`, coefficients from :func:`hps_gym.comfort.weighting_sos`
-  at the control rate).
+  at the integration rate substeps / dt, 1 kHz by default), sampled at every RK4 step
+  of the control step, and the mean is over those samples. Summed over an episode
+  this is -w_comfort n_steps (a_w,RMS / a_ref)^2 with the 1 kHz RMS of the whole
+  record, the same value an offline analysis of the 1 kHz signal gives.
 * ``tire_load = -w_tire_load (F_t / F_ref)^2`` - road friendliness: F_t [N] is the
   dynamic tire force (total tire load minus the static load W).
 * ``travel   = -w_travel    max(0, (u - u_0) / (1 - u_0))^2`` - travel towards the
@@ -133,10 +136,10 @@ class RewardConfig:
 
 
 @njit(cache=True)
-def comfort_term(weight, a_w, inv_a_ref):
-    """-w (a_w / a_ref)^2 with a_w [m/s^2] and 1 / a_ref [s^2/m]."""
-    r = a_w * inv_a_ref
-    return -weight * r * r
+def comfort_term(weight, a_w_ms, inv_a_ref):
+    """-w mean(a_w^2) / a_ref^2 with a_w_ms the mean square of a_w over the control step's
+    RK4 steps [m^2/s^4] and 1 / a_ref [s^2/m]."""
+    return -weight * (a_w_ms * inv_a_ref * inv_a_ref)
 
 
 @njit(cache=True)

@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["check_sos", "sos_step_flat", "sos_step", "sosfilt", "StreamingSOS"]
+__all__ = ["check_sos", "sos_block_flat", "sos_step_flat", "sos_step", "sosfilt", "StreamingSOS"]
 
 
 def check_sos(sos: np.ndarray) -> np.ndarray:
@@ -53,7 +53,7 @@ def check_sos(sos: np.ndarray) -> np.ndarray:
     return arr
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sos_step_flat(coef, c0, n_sections, state, s0, x):
     """Filter one sample through ``n_sections`` sections stored in flat arrays.
 
@@ -78,6 +78,37 @@ def sos_step_flat(coef, c0, n_sections, state, s0, x):
         state[z + 1] = coef[c + 2] * x - coef[c + 5] * y
         x = y
     return x
+
+
+@njit(cache=True, inline="always")
+def sos_block_flat(coef, c0, n_sections, state, s0, buf, b0, n):
+    """Filter the block ``buf[b0:b0 + n]`` in place, section after section.
+
+    The arithmetic of every sample is that of :func:`sos_step_flat` (so a block
+    filtered here equals the same samples filtered one at a time, to the last
+    bit), but each section's coefficients and state stay in local variables over
+    the whole block instead of being read and written for every sample.
+
+    Args:
+        coef, c0, n_sections, state, s0: As for :func:`sos_step_flat`.
+        buf: 1-D float64 array holding the input samples at ``buf[b0:b0 + n]``; they
+            are replaced by the output samples. It may be ``state`` itself (a
+            region that does not overlap the filter state).
+        b0: Offset of the first sample in ``buf``.
+        n: Number of samples.
+    """
+    for s in range(n_sections):
+        c = c0 + 6 * s
+        z = s0 + 2 * s
+        k0, k1, k2, k4, k5 = coef[c], coef[c + 1], coef[c + 2], coef[c + 4], coef[c + 5]
+        z0, z1 = state[z], state[z + 1]
+        for k in range(b0, b0 + n):
+            x = buf[k]
+            y = k0 * x + z0
+            z0 = k1 * x - k4 * y + z1
+            z1 = k2 * x - k5 * y
+            buf[k] = y
+        state[z], state[z + 1] = z0, z1
 
 
 @njit(cache=True)

@@ -289,8 +289,13 @@ def test_passive_env_equals_physics_simulate_to_the_bit(axle: str) -> None:
     for key in ("deflection", "deflection_rate", "elastic_force", "damping_force",
                 "suspension_force", "tire_force", "body_acc", "axle_acc", "road_height"):
         assert np.array_equal([i[key] for i in infos], ref[key][1:]), key
-    aw = comfort.apply_weighting(ref["body_acc"], 100.0)
-    assert np.array_equal([i["body_acc_weighted"] for i in infos], aw[1:])
+    # the comfort signal: Wk at the RK4 rate on the acceleration of every RK4 step
+    fine = physics.simulate(env.car, road, 2.0, dt=0.001, substeps=1)
+    aw = comfort.apply_weighting(fine["body_acc"][:-1], 1000.0).reshape(200, 10)
+    np.testing.assert_allclose([i["body_acc_weighted"] for i in infos], aw[:, -1],
+                               rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose([i["body_acc_weighted_ms"] for i in infos],
+                               np.mean(aw * aw, axis=1), rtol=1e-9, atol=1e-15)
 
 
 @settings(max_examples=25, deadline=None)
@@ -337,8 +342,8 @@ def test_passive_strut_scores_minus_the_weights_on_every_road(road) -> None:
     rows = [env.step(np.zeros(1, np.float32))[4] for _ in range(env.config.n_steps)]
     assert np.mean([r["reward_comfort"] for r in rows]) == pytest.approx(-1.5, rel=1e-9)
     assert np.mean([r["reward_tire_load"] for r in rows]) == pytest.approx(-0.5, rel=1e-9)
-    aw = np.array([r["body_acc_weighted"] for r in rows])
-    assert info0["reference_acceleration"] == pytest.approx(np.sqrt(np.mean(aw**2)), rel=1e-12)
+    ms = np.array([r["body_acc_weighted_ms"] for r in rows])
+    assert info0["reference_acceleration"] == pytest.approx(np.sqrt(np.mean(ms)), rel=1e-12)
 
 
 def test_flat_road_uses_the_reference_floor_and_fixed_normalisation() -> None:
@@ -351,7 +356,8 @@ def test_flat_road_uses_the_reference_floor_and_fixed_normalisation() -> None:
     assert info["reference_acceleration"] == 2.0
     for a in random_actions(50):
         _, _, _, _, info = fixed.step(a)
-        assert info["reward_comfort"] == -((info["body_acc_weighted"] / 2.0) ** 2)
+        assert info["reward_comfort"] == pytest.approx(-info["body_acc_weighted_ms"] / 4.0,
+                                                       rel=1e-15)
 
 
 def test_travel_and_chatter_terms() -> None:
@@ -484,7 +490,7 @@ def test_plant_state_is_a_copy_of_the_exact_state_matching_obs_and_info() -> Non
     assert ps.orifice_area == ps.commanded_area == env.a_passive
     assert ps.reference_acceleration == info["reference_acceleration"]
     assert ps.reference_tire_load == info["reference_tire_load"]
-    n_filter = 2 * len(comfort.weighting_sos("Wk", 1.0 / env.dt))
+    n_filter = 2 * len(comfort.weighting_sos("Wk", env.config.substeps / env.dt))
     assert ps.comfort_filter == (0.0,) * n_filter
     for k, a in enumerate((0.7, 1.5, -0.3, -0.3), start=1):
         obs, _, _, _, info = env.step(np.array([a], np.float32))

@@ -243,11 +243,12 @@ def test_parameter_validation_names_the_bad_value():
 
 
 def test_physics_caches_are_bound_to_the_roads_source():
-    """Editing roads.py must recompile the physics kernels that inline it."""
+    """Editing roads.py or streaming.py must recompile the physics kernels that inline them."""
     from hps_gym._numba_cache import source_hash
 
     stamp = physics.advance._cache._cache_file._source_stamp
-    assert isinstance(stamp, tuple) and stamp[1] == source_hash(["hps_gym.roads"])
+    assert isinstance(stamp, tuple)
+    assert stamp[1] == source_hash(["hps_gym.roads", "hps_gym.streaming"])
 
 
 @pytest.mark.parametrize("car", CARS, ids=IDS)

@@ -2,9 +2,9 @@
 
 One numba call per control step does, for every car of the batch: the action
 to commanded orifice area mapping, the valve lag and rate limit plus the RK4
-substeps (:func:`hps_gym.physics.advance`), the output signals
-(:func:`hps_gym.physics.outputs`), the streaming ISO 2631-1 Wk filter
-(:func:`hps_gym.streaming.sos_step_flat`), the reward terms
+substeps with the streaming ISO 2631-1 Wk filter on the body acceleration of every
+RK4 step (:func:`hps_gym.physics.advance_weighted`, so the comfort term is measured at
+the integration rate), the output signals (:func:`hps_gym.physics.outputs`), the reward terms
 (:mod:`hps_gym.rewards`), termination and truncation, and the observation.
 The single env is this code with N = 1, so single and vector trajectories are
 bit-identical (the per-car arithmetic never depends on N or on the thread).
@@ -19,7 +19,9 @@ except the returned observation):
   C-contiguous views ``state`` (N, 4) [z_b, z_a, dz_b, dz_a], ``t`` (N,) [s],
   ``area`` (N,) and ``cmd`` (N,) [m^2] (what ``physics.advance`` reads), then
   ``work`` (N, W) (:class:`Work` columns: action, last opening, velocity estimate,
-  reward scales, step count, noise pointer, Wk filter state, noise block);
+  reward scales, step count, noise pointer, the step's weighted acceleration (mean
+  square, last sample), Wk filter state, the scratch of the step's ``substeps``
+  acceleration samples, noise block);
 * ``kinds``, ``rps``, ``prof``: the packed roads (``roads.pack_roads`` layout;
   ``prof`` has one row per car when any road is a sampled profile);
 * ``out`` (N_OUT, N): per-car results of a step, one row per signal
@@ -44,24 +46,27 @@ from hps_gym.envs.config import NOISE_SENSORS, EnvConfig
 from hps_gym.params import G, circle_area
 from hps_gym.rewards import REWARD_TERMS, chatter_term, comfort_term, tire_load_term, travel_term
 from hps_gym.roads import BumpRoad, ISO8608Road, Road, road_eval, set_profile_row
-from hps_gym.streaming import check_sos, sos_step_flat
+from hps_gym.streaming import check_sos
 from hps_gym.valve import action_of_area, area_of_action, center_area, log_ratio
 
 # --- layout ----------------------------------------------------------------------------
 
 WORK_COLUMNS: tuple[str, ...] = (
-    "ACT", "UPREV", "VEST", "INV_AREF", "INV_FREF", "STEP", "NPTR", "FILT")
+    "ACT", "UPREV", "VEST", "INV_AREF", "INV_FREF", "STEP", "NPTR", "AW_MS", "AW", "FILT")
 """Columns of ``work`` (the per-car scalars after the physics state, see Core.buf):
 the action, the last opening, the body velocity estimate, 1 / a_ref, 1 / F_ref, the
-step count, the noise pointer, then (from FILT on) the Wk filter state, 2 per section,
-and the noise block."""
+step count, the noise pointer, the mean square of the Wk-weighted body acceleration over
+the last step's RK4 steps and its last sample, then (from FILT on) the Wk filter state,
+2 per section, and the noise block."""
 Work = IntEnum("Work", [(name, k) for k, name in enumerate(WORK_COLUMNS)])
 """Named columns of ``work`` (generated from :data:`WORK_COLUMNS`)."""
 
-OUT_NAMES: tuple[str, ...] = physics.SIGNALS + ("body_acc_weighted",) + tuple(
-    f"reward_{t}" for t in REWARD_TERMS) + ("reward", "terminated", "truncated", "time")
-"""Rows of ``out``: the physics signals, then the weighted acceleration, the reward
-terms, the reward, the flags and the time."""
+OUT_NAMES: tuple[str, ...] = (
+    physics.SIGNALS + ("body_acc_weighted", "body_acc_weighted_ms")
+    + tuple(f"reward_{t}" for t in REWARD_TERMS) + ("reward", "terminated", "truncated", "time"))
+"""Rows of ``out``: the physics signals, then the weighted acceleration (the last RK4
+step's sample and the mean square over the control step), the reward terms, the reward,
+the flags and the time."""
 Out = IntEnum("Out", [(name.upper(), k) for k, name in enumerate(OUT_NAMES)])
 """Named rows of ``out`` (generated from :data:`OUT_NAMES`, e.g. ``Out.BODY_ACC``)."""
 N_OUT = len(OUT_NAMES)
@@ -69,10 +74,11 @@ N_OUT = len(OUT_NAMES)
 CFG_HEAD: tuple[str, ...] = (
     "DT", "H", "NSUB", "ALPHA", "MAXDA", "AC", "LOGR", "LAMV", "WC", "WT", "WTIRE", "WCH",
     "WTERM", "ONSET", "TSTOP", "TLIFT", "STOPHIT", "NSTEPS", "FULL", "NPREV", "NOISE", "NBLOCK",
-    "NOBS", "NSOS", "SOS", "PREV", "LOW", "HIGH", "NOISEOFF", "PGAS0", "PGASK")
+    "NOBS", "NSOS", "SOS", "PREV", "LOW", "HIGH", "AWBUF", "NOISEOFF", "PGAS0", "PGASK")
 """Scalars at the head of ``cfg`` (see :meth:`Core._pack_cfg`); SOS, PREV, LOW and HIGH
 hold the offsets of the variable-length sections that follow the head (the Wk
-sections, the preview times, the observation bounds)."""
+sections at the RK4 rate, the preview times, the observation bounds); AWBUF and NOISEOFF
+are the ``work`` columns of the acceleration scratch and of the noise block."""
 Cfg = IntEnum("Cfg", [(name, k) for k, name in enumerate(CFG_HEAD)])
 """Named slots of the ``cfg`` head (generated from :data:`CFG_HEAD`)."""
 C_HEAD = len(CFG_HEAD)
@@ -83,7 +89,7 @@ NOISE_BLOCK = 256
 INFO_KEYS: tuple[str, ...] = (
     "deflection", "deflection_rate", "orifice_area", "elastic_force", "damping_force",
     "stop_force", "suspension_force", "tire_force", "body_acc", "axle_acc",
-    "body_acc_weighted", "road_height", "time",
+    "body_acc_weighted", "body_acc_weighted_ms", "road_height", "time",
 ) + tuple(f"reward_{t}" for t in REWARD_TERMS)
 """Keys of the per-step ``info`` (each a float [SI units]), in this order."""
 INFO_COLS = np.array([OUT_NAMES.index(k) for k in INFO_KEYS], dtype=np.int64)
@@ -224,17 +230,16 @@ def _observe(cfg, s, t, area, work, kinds, rps, prof, out, obs, i, integrate):
 
 @njit(cache=True, inline="always")
 def _post(pv, cfg, s, t, area, work, kinds, rps, prof, out, obs, i):
-    """Signals, Wk filter, reward, flags and observation of car i; after the substeps."""
+    """Signals, reward, flags and observation of car i; after the substeps."""
     k = work[i, Work.STEP] + 1.0
     work[i, Work.STEP] = k
     t[i] = k * cfg[Cfg.DT]
     _outputs(pv, i, s, t, area, kinds, rps, prof, out[:, i])
-    aw = sos_step_flat(cfg, int(cfg[Cfg.SOS]), int(cfg[Cfg.NSOS]), work[i], Work.FILT,
-                       out[Out.BODY_ACC, i])
-    out[Out.BODY_ACC_WEIGHTED, i] = aw
+    out[Out.BODY_ACC_WEIGHTED, i] = work[i, Work.AW]
+    out[Out.BODY_ACC_WEIGHTED_MS, i] = work[i, Work.AW_MS]
     x = out[Out.DEFLECTION, i]
     ft = out[Out.TIRE_FORCE, i]
-    rc = comfort_term(cfg[Cfg.WC], aw, work[i, Work.INV_AREF])
+    rc = comfort_term(cfg[Cfg.WC], work[i, Work.AW_MS], work[i, Work.INV_AREF])
     rt = travel_term(cfg[Cfg.WT], x, -pv[i, physics.XB], pv[i, physics.XR], cfg[Cfg.ONSET])
     rtire = tire_load_term(cfg[Cfg.WTIRE], ft, work[i, Work.INV_FREF])
     rch = out[Out.REWARD_CHATTER, i]
@@ -268,8 +273,11 @@ def _step_range(pv, cfg, buf, kinds, rps, prof, out, obs, lo, hi):
     s, t, area, cmd, work = _views(buf, pv.shape[0])
     for i in range(lo, hi):
         _pre(cfg, cmd, work, out, i)
-    physics.advance(pv[lo:hi], s[lo:hi], t[lo:hi], cfg[Cfg.H], int(cfg[Cfg.NSUB]), area[lo:hi],
-                    cmd[lo:hi], cfg[Cfg.ALPHA], cfg[Cfg.MAXDA], kinds[lo:hi], rps[lo:hi], prof)
+    physics.advance_weighted(pv[lo:hi], s[lo:hi], t[lo:hi], cfg[Cfg.H], int(cfg[Cfg.NSUB]),
+                             area[lo:hi], cmd[lo:hi], cfg[Cfg.ALPHA], cfg[Cfg.MAXDA],
+                             kinds[lo:hi], rps[lo:hi], prof, cfg, int(cfg[Cfg.SOS]),
+                             int(cfg[Cfg.NSOS]), work[lo:hi], Work.FILT, Work.AW_MS, Work.AW,
+                             int(cfg[Cfg.AWBUF]))
     for i in range(lo, hi):
         _post(pv, cfg, s, t, area, work, kinds, rps, prof, out, obs, i)
 
@@ -314,6 +322,8 @@ def _init_car(cfg, s, t, area, cmd, work, i):
     work[i, Work.UPREV] = 0.5
     work[i, Work.VEST] = 0.0
     work[i, Work.STEP] = 0.0
+    work[i, Work.AW_MS] = 0.0
+    work[i, Work.AW] = 0.0
     for c in range(Work.FILT, Work.FILT + 2 * int(cfg[Cfg.NSOS])):
         work[i, c] = 0.0
 
@@ -344,14 +354,14 @@ def _reference_range(pv, cfg, buf, kinds, rps, prof, out, obs, res, lo, hi):
     for _ in range(int(cfg[Cfg.NSTEPS])):
         _step_range(pv, cfg, buf, kinds, rps, prof, out, obs, lo, hi)
         for i in range(lo, hi):
-            res[i, 0] += out[Out.BODY_ACC_WEIGHTED, i] * out[Out.BODY_ACC_WEIGHTED, i]
+            res[i, 0] += out[Out.BODY_ACC_WEIGHTED_MS, i]
             res[i, 1] += out[Out.TIRE_FORCE, i] * out[Out.TIRE_FORCE, i]
 
 
 @njit(cache=True)
 def _reference_buffers(pv, cfg):
     n = pv.shape[0]
-    buf = np.zeros(n * (PHYSICS_BLOCK + Work.FILT + 2 * int(cfg[Cfg.NSOS])))
+    buf = np.zeros(n * (PHYSICS_BLOCK + int(cfg[Cfg.NOISEOFF])))
     out = np.zeros((N_OUT, n))
     obs = np.empty(n * int(cfg[Cfg.NOBS]), dtype=np.float32)
     return buf, out, obs, np.zeros((n, 2))
@@ -420,13 +430,14 @@ class Core:
         self.car = config.car()
         pv1 = physics.pack_params(self.car)
         self.pv = np.ascontiguousarray(np.repeat(pv1[None], self.n, axis=0))
-        self.sos = check_sos(weighting_sos("Wk", 1.0 / config.dt))
+        self.sos = check_sos(weighting_sos("Wk", config.substeps / config.dt))
+        """ISO 2631-1 Wk sections at the RK4 rate substeps / dt (the reward's comfort filter)."""
         self.obs_table = observation_table(config)
         self.n_obs = len(self.obs_table)
         self.noise = any(s > 0 for s in config.sensor_noise)
         self.cfg = self._pack_cfg()
         n_sos = self.sos.shape[0]
-        self.noise_col = Work.FILT + 2 * n_sos
+        self.noise_col = Work.FILT + 2 * n_sos + config.substeps
         width = self.noise_col + (4 * NOISE_BLOCK if self.noise else 0)
         self.buf = np.zeros(self.n * (PHYSICS_BLOCK + width))
         self._make_views()
@@ -507,7 +518,8 @@ class Core:
             "NOISE": float(self.noise), "NBLOCK": NOISE_BLOCK, "NOBS": self.n_obs,
             "NSOS": self.sos.shape[0], "SOS": offsets["sos"], "PREV": offsets["prev"],
             "LOW": offsets["low"], "HIGH": offsets["high"],
-            "NOISEOFF": Work.FILT + 2 * self.sos.shape[0],
+            "AWBUF": Work.FILT + 2 * self.sos.shape[0],
+            "NOISEOFF": Work.FILT + 2 * self.sos.shape[0] + c.substeps,
             # gas pressure [MPa] = p_0 + F_k / A_b (Eq. 4), 0 = not observed
             "PGAS0": self.car.strut.p_static * 1e-6 if c.strut_pressure else 0.0,
             "PGASK": 1e-6 / self.car.strut.rod_area if c.strut_pressure else 0.0,

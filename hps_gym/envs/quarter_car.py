@@ -184,10 +184,12 @@ ENV_DOC = r"""
 
         reward = comfort + travel + tire_load + chatter + termination
 
-    * comfort = -1.0 (a_w / a_ref)^2: a_w is the ISO 2631-1 Wk-weighted body
-      acceleration from a streaming filter (coefficients from
-      ``hps_gym.comfort.weighting_sos("Wk", 1/dt)``), a_ref the Wk-weighted RMS
-      of the *passive* strut (action 0) on the same road over a full episode.
+    * comfort = -1.0 mean(a_w^2) / a_ref^2: a_w is the ISO 2631-1 Wk-weighted
+      body acceleration from a streaming filter at the integration rate
+      (coefficients from ``hps_gym.comfort.weighting_sos("Wk", substeps/dt)``,
+      1 kHz by default) sampled at every RK4 step, the mean is over the control
+      step's RK4 steps, and a_ref is the Wk-weighted RMS (at the same rate) of
+      the *passive* strut (action 0) on the same road over a full episode.
       The passive strut therefore scores -1 per step on average on every road
       and the mean comfort term of a controller is minus its squared RMS ratio
       to passive.
@@ -232,7 +234,10 @@ ENV_DOC = r"""
     ``info`` of every step (floats, SI units): ``deflection``, ``deflection_rate``,
     ``orifice_area``, ``elastic_force``, ``damping_force``, ``stop_force``,
     ``suspension_force``, ``tire_force`` (dynamic part), ``body_acc``,
-    ``axle_acc``, ``body_acc_weighted``, ``road_height``, ``time``, and the
+    ``axle_acc``, ``body_acc_weighted`` (the Wk-weighted body acceleration at the
+    step's last RK4 step [m/s^2]), ``body_acc_weighted_ms`` (its mean square over
+    the step's RK4 steps [m^2/s^4], what the comfort term scores), ``road_height``,
+    ``time``, and the
     reward terms ``reward_comfort``, ``reward_travel``, ``reward_tire_load``,
     ``reward_chatter``, ``reward_termination``. ``reset`` returns the same keys
     (reward terms 0) plus ``road`` (the road as a mapping),
@@ -264,11 +269,12 @@ ENV_DOC = r"""
 
 
 _O = core.Out
-(_DEFL, _RATE, _AREA, _FK, _FC, _FS, _FH, _FT, _AB, _AA, _AW, _Q, _T, _RC, _RT, _RTIRE, _RCH,
- _RTERM, _R, _TERM, _TRUNC) = (
+(_DEFL, _RATE, _AREA, _FK, _FC, _FS, _FH, _FT, _AB, _AA, _AW, _AWMS, _Q, _T, _RC, _RT, _RTIRE,
+ _RCH, _RTERM, _R, _TERM, _TRUNC) = (
     int(_O.DEFLECTION), int(_O.DEFLECTION_RATE), int(_O.ORIFICE_AREA), int(_O.ELASTIC_FORCE),
     int(_O.DAMPING_FORCE), int(_O.STOP_FORCE), int(_O.SUSPENSION_FORCE), int(_O.TIRE_FORCE),
-    int(_O.BODY_ACC), int(_O.AXLE_ACC), int(_O.BODY_ACC_WEIGHTED), int(_O.ROAD_HEIGHT),
+    int(_O.BODY_ACC), int(_O.AXLE_ACC), int(_O.BODY_ACC_WEIGHTED),
+    int(_O.BODY_ACC_WEIGHTED_MS), int(_O.ROAD_HEIGHT),
     int(_O.TIME), int(_O.REWARD_COMFORT), int(_O.REWARD_TRAVEL), int(_O.REWARD_TIRE_LOAD),
     int(_O.REWARD_CHATTER), int(_O.REWARD_TERMINATION), int(_O.REWARD), int(_O.TERMINATED),
     int(_O.TRUNCATED))
@@ -284,7 +290,8 @@ def _unpack(v: list[float]) -> tuple[float, bool, bool, dict[str, float]]:
         "deflection": v[_DEFL], "deflection_rate": v[_RATE], "orifice_area": v[_AREA],
         "elastic_force": v[_FK], "damping_force": v[_FC], "stop_force": v[_FS],
         "suspension_force": v[_FH], "tire_force": v[_FT], "body_acc": v[_AB],
-        "axle_acc": v[_AA], "body_acc_weighted": v[_AW], "road_height": v[_Q], "time": v[_T],
+        "axle_acc": v[_AA], "body_acc_weighted": v[_AW], "body_acc_weighted_ms": v[_AWMS],
+        "road_height": v[_Q], "time": v[_T],
         "reward_comfort": v[_RC], "reward_travel": v[_RT], "reward_tire_load": v[_RTIRE],
         "reward_chatter": v[_RCH], "reward_termination": v[_RTERM]}
 

@@ -4,8 +4,10 @@ The equations are those of :mod:`hps_gym.physics` and :mod:`hps_gym.envs.core`,
 term for term: the gas law, the orifice with its check valve, the relief cap,
 the cavitation cap (field plant), the stops, tire lift-off, the valve's
 first-order lag and rate limit before every RK4 substep, RK4 with the env's
-substeps, the streaming Wk filter (its sections as a linear state-space) and
-the reward terms of :mod:`hps_gym.rewards` at the end of the step. The tire
+substeps, the streaming Wk filter at the RK4 rate on the body acceleration at the
+start of every substep (its sections as a linear state-space; the comfort term is
+the mean square over the substeps, as in :func:`hps_gym.physics.advance_weighted`)
+and the other reward terms of :mod:`hps_gym.rewards` at the end of the step. The tire
 road is an input (the road the tire feels at each RK4 stage time).
 
 The non-smooth parts are smoothed with the widths of :class:`Smoothing`
@@ -148,6 +150,8 @@ class StepModel:
         road = ca.SX.sym("road", 2 * nsub + 1, 2)
         inv = ca.SX.sym("inv", 2)  # 1 / a_ref, 1 / F_ref
         zb, za, vb, va, area = (xs[i] for i in range(N_PHYS))
+        filt = xs[N_PHYS:]
+        aw2 = 0.0
         cmd = ca.exp(act * self.log_r)
         for j in range(nsub):
             d = self.alpha * (cmd - area)
@@ -157,6 +161,8 @@ class StepModel:
             q0, q1, q2 = road[2 * j, 0], road[2 * j + 1, 0], road[2 * j + 2, 0]
             r0, r1, r2 = road[2 * j, 1], road[2 * j + 1, 1], road[2 * j + 2, 1]
             ab1, aa1, _ = self._acc((zb, za, vb, va), area, q0, r0)
+            aw, filt = self._wk(filt, ab1)
+            aw2 = aw2 + aw * aw
             vb2, va2 = vb + hh * ab1, va + hh * aa1
             ab2, aa2, _ = self._acc((zb + hh * vb, za + hh * va, vb2, va2), area, q1, r1)
             vb3, va3 = vb + hh * ab2, va + hh * aa2
@@ -167,12 +173,11 @@ class StepModel:
                               za + h / 6 * (va + 2 * va2 + 2 * va3 + va4),
                               vb + h / 6 * (ab1 + 2 * ab2 + 2 * ab3 + ab4),
                               va + h / 6 * (aa1 + 2 * aa2 + 2 * aa3 + aa4))
-        ab, _, ft = self._acc((zb, za, vb, va), area, road[2 * nsub, 0], road[2 * nsub, 1])
-        aw, filt = self._wk(xs[N_PHYS:], ab)
+        _, _, ft = self._acc((zb, za, vb, va), area, road[2 * nsub, 0], road[2 * nsub, 1])
         x = zb - za
         u = ca.fmax(x / self.p[ph.XB], x / self.p[ph.XR])  # x_b < 0: -x / bump_travel
         e = ca.fmax(0.0, (u - self.onset) / (1.0 - self.onset))
-        terms = ca.vertcat(-self.weights["comfort"] * (aw * inv[0]) ** 2,
+        terms = ca.vertcat(-self.weights["comfort"] * (aw2 / nsub) * inv[0] ** 2,
                            -self.weights["travel"] * e * e,
                            -self.weights["tire_load"] * (ft * inv[1]) ** 2)
         x_next = ca.vertcat(zb, za, vb, va, area, filt)

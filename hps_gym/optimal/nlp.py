@@ -30,8 +30,16 @@ DEFAULT_IPOPT: dict[str, Any] = {
     "ipopt.acceptable_tol": 1e-4,
     "ipopt.acceptable_iter": 8,
     "ipopt.linear_solver": "mumps",
+    "ipopt.bound_push": 1e-4,
+    "ipopt.bound_frac": 1e-4,
 }
-"""IPOPT options of every solve (CasADi's ``nlpsol`` names); MUMPS runs on one thread."""
+"""IPOPT options of every solve (CasADi's ``nlpsol`` names); MUMPS runs on one thread.
+
+``bound_push`` and ``bound_frac`` (IPOPT's defaults: 1e-2) let a start stay close to the
+action bounds: a classical law's bang-bang commands sit on them, and pushing such a start
+1 % into the interior moved IPOPT away from it (measured on a 0.6 s bump episode of the
+rear strut: the skyhook start ended in ``Restoration_Failed`` with the defaults and
+converged in 149 iterations with 1e-4)."""
 
 
 @dataclass

@@ -50,7 +50,7 @@ class Scenario:
         config: The validated EnvConfig.
         pv: Packed car parameters (``physics.pack_params``).
         cfg: The env's packed constants (``core.Cfg`` head).
-        sos: The Wk filter sections at 1 / dt (rows b0 b1 b2 1 a1 a2).
+        sos: The Wk filter sections at the RK4 rate substeps / dt (rows b0 b1 b2 1 a1 a2).
         inv_a_ref: 1 / a_ref of this episode [s^2/m] (the comfort normalisation).
         inv_f_ref: 1 / F_ref of this episode [1/N] (the tire-load normalisation).
         tire_road: (2 substeps n_steps + 1, 2) height [m] and rate [m/s] of the road the
