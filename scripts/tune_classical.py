@@ -21,6 +21,10 @@ family.
 * Best fixed opening: one opening per plant and axle, the same full and empty (a
   fixed orifice cannot follow the payload): bounded Brent over the valve's range
   [-1, 1] on that axle's training roads, ends checked.
+* Validation: each tuned law is then scored on ``hps_gym.analysis.suite.
+  validation_scenarios()`` (48 episodes); ``best_law`` is the law with the highest
+  validation objective (the "best law" of every comparison in the report and the
+  agents' bar), never chosen on the evaluation or held-out roads.
 
 Usage::
 
@@ -138,15 +142,19 @@ def tune(key: str, obj: Objective, names: Sequence[str], bounds: Sequence[tuple[
 
 def tune_plant(plant: str, laws: Sequence[str], fixed: bool, log: Callable[[str], None]
                ) -> dict[str, Any]:
-    """Every requested law and the best fixed opening per axle on one plant."""
+    """Every requested law and the best fixed opening per axle on one plant, each law then
+    scored on the validation roads."""
     scenarios = suite.training_scenarios()
     obj = Objective(scenarios, plant, log)
+    val = Objective(suite.validation_scenarios(), plant, log)
     result: dict[str, Any] = {"laws": {}, "fixed": {}}
     for key in laws:
         log(f"{plant}: tuning {key} ...")
         section, names, bounds, n_grid = LAWS[key]
         result["laws"][key] = r = {"section": section, **tune(key, obj, names, bounds, n_grid)}
-        log(f"{plant}: {key}: {r['gains']} objective {r['objective']:+.3f} %")
+        r["validation_objective"] = round(val.score(key, r["gains"])["objective"], 4)
+        log(f"{plant}: {key}: {r['gains']} objective {r['objective']:+.3f} % (validation "
+            f"{r['validation_objective']:+.3f} %)")
     if fixed:
         for axle in ("front", "rear"):
             sub = Objective([s for s in scenarios if s.axle == axle], plant, log)
@@ -165,7 +173,8 @@ def _yaml(result: dict[str, Any], previous: dict[str, Any] | None, plant: str) -
     meta.setdefault("laws", {})
     for key, r in result["laws"].items():
         gains[r["section"]] = r["gains"]
-        meta["laws"][key] = {k: r[k] for k in ("objective", "terms", "evaluations")}
+        meta["laws"][key] = {k: r[k] for k in ("objective", "validation_objective", "terms",
+                                               "evaluations")}
     if result["fixed"]:
         bp = {k: v for k, v in gains.get("best_passive", {}).items() if k != "action"}
         meta["best_fixed_opening"] = {}
@@ -177,7 +186,8 @@ def _yaml(result: dict[str, Any], previous: dict[str, Any] | None, plant: str) -
                                                 "objective": r["objective"],
                                                 "evaluations": r["evaluations"]}
         gains["best_passive"] = bp
-    ranked = sorted(meta["laws"].items(), key=lambda kv: -kv[1]["objective"])
+    ranked = sorted(meta["laws"].items(),
+                    key=lambda kv: -kv[1].get("validation_objective", -math.inf))
     if ranked:
         meta["best_law"] = ranked[0][0]
     meta["plant"] = plant
@@ -189,7 +199,9 @@ def _yaml(result: dict[str, Any], previous: dict[str, Any] | None, plant: str) -
         "family). Laws: one gain set for every axle and load, a grid then Powell (bounded "
         "Brent on log10 zeta for one-gain laws). best_passive: one opening per axle, "
         "bounded Brent on that axle's training roads. objective in %, terms: mean return "
-        "terms per episode. best_law: the law with the highest training objective.")
+        "terms per episode; validation_objective: the tuned law on "
+        "hps_gym.analysis.suite.validation_scenarios() (48 episodes). best_law: the law "
+        "with the highest validation objective.")
     meta["suite_version"] = suite.SUITE_VERSION
     doc = {"version": 1, "meta": meta, "gains": {k: gains[k] for k in sorted(gains)}}
     head = (f"# Tuned gains of the classical semi-active laws on the {plant} plant "

@@ -17,7 +17,7 @@ from hps_gym.analysis import statistics as st
 
 ROOT = Path(__file__).resolve().parents[1]
 
-SUITE_FINGERPRINTS = {"2": "bac9f999ae287da6"}
+SUITE_FINGERPRINTS = {"3": "dc546e13cfa3a43c"}
 """Pinned fingerprint of the evaluation suite + held-out family per suite version."""
 
 
@@ -61,18 +61,54 @@ def test_heldout_family_lies_outside_every_training_road():
     assert {x.load for x in suite.heldout_scenarios(mid_payload=False)} == {"full", "empty"}
 
 
-def test_road_sets_are_disjoint():
-    seeds = {name: {x.road["seed"] for x in scen if x.road["type"] == "iso8608"}
-             for name, scen in (("train", suite.training_scenarios()),
-                                ("val", suite.validation_scenarios()),
-                                ("eval", suite.evaluation_suite()),
-                                ("held", suite.heldout_scenarios()))}
-    names = list(seeds)
-    for i, a in enumerate(names):
-        for b in names[i + 1:]:
-            assert not seeds[a] & seeds[b], (a, b)
-    assert max(seeds["train"]) < suite.TRAINING_SEED_LIMIT
-    assert not any(suite.is_suite_road(x.road) for x in suite.training_scenarios())
+SPLITS = {"train": suite.training_scenarios, "val": suite.validation_scenarios,
+          "eval": suite.evaluation_suite, "held": suite.heldout_scenarios}
+
+
+@pytest.mark.parametrize("other", ["val", "eval", "held"])
+def test_no_training_road_equals_another_split_in_every_defining_field(other):
+    """Every family: a training road never equals a validation, evaluation or held-out
+    road field for field (and, stronger, never has its shape: timing aside)."""
+    train = SPLITS["train"]()
+    roads = SPLITS[other]()
+    full = {tuple(sorted(x.road.items())) for x in roads}
+    shapes = {suite.road_shape(x.road) for x in roads}
+    assert {x.road["type"] for x in train} == {"sine", "half_sine", "iso8608"}
+    for x in train:
+        assert tuple(sorted(x.road.items())) not in full, (x.road_name, other)
+        assert suite.road_shape(x.road) not in shapes, (x.road_name, x.road, other)
+
+
+def test_validation_evaluation_and_heldout_roads_are_disjoint_in_shape():
+    shapes = {name: {suite.road_shape(x.road) for x in SPLITS[name]()}
+              for name in ("val", "eval", "held")}
+    assert not shapes["val"] & shapes["eval"]
+    assert not shapes["val"] & shapes["held"]
+    assert not shapes["eval"] & shapes["held"]
+    seeds = [x.road["seed"] for x in SPLITS["train"]() if x.road["type"] == "iso8608"]
+    assert max(seeds) < suite.TRAINING_SEED_LIMIT
+
+
+def test_road_shape_ignores_timing_only():
+    a = {"type": "sine", "frequency": 3.5, "amplitude": 0.04, "phase": 0.0}
+    assert suite.road_shape(a) == suite.road_shape({**a, "phase": 1.0})
+    assert suite.road_shape(a) != suite.road_shape({**a, "amplitude": 0.05})
+    # the training road that equals a validation road of suite version 2 is now excluded
+    assert suite.road_shape(a) not in {suite.road_shape(x.road)
+                                       for x in suite.validation_scenarios()}
+
+
+def test_seed_draws_are_random_draws_by_seed():
+    draws = [suite.seed_draws(k) for k in range(suite.N_SEEDS)]
+    assert len(set(draws)) == suite.N_SEEDS
+    assert all(0.0 <= p < 2 * math.pi and 2.0 <= t <= 3.0 for p, t in draws)
+    assert suite.seed_draws(0) == suite.seed_draws(0)
+    assert suite.seed_draws(0, suite.VALIDATION_DRAW_BASE) != suite.seed_draws(0)
+    sines = [x for x in suite.evaluation_suite() if x.family == "sine"]
+    by_seed = {}
+    for x in sines:
+        by_seed.setdefault(x.seed, set()).add(x.road["phase"])
+    assert all(len(v) == 1 for v in by_seed.values())  # one draw per seed, every road
 
 
 # --------------------------------------------------------------------------- rollouts
@@ -281,10 +317,12 @@ def test_evaluate_writes_summary_csv_with_the_required_columns(tmp_path, capsys)
     assert all(c in reader.fieldnames for c in required)
     keys = [(r["controller"], r["plant"], r["family"]) for r in rows]
     assert len(keys) == len(set(keys))
-    assert {r["family"] for r in rows} == {"sine", "bump", "iso", "heldout", "all"}
+    assert {r["family"] for r in rows} == {"sine", "bump", "iso", "heldout", "all",
+                                           *(ceiling.set_name(f) for f in suite.FAMILIES)}
     assert {r["controller"] for r in rows} == {"passive", "best_passive", "skyhook_continuous",
                                                 *ceiling.OFFLINE}
-    passive = [r for r in rows if r["controller"] == "passive"]
+    passive = [r for r in rows if r["controller"] == "passive" and r["objective"] != ""]
+    assert len(passive) == 10  # per plant: one per family and all
     assert all(float(r["objective"]) == 0.0 for r in passive)
     md = (tmp_path / "evaluation.md").read_text()
     assert "## paper plant" in md and "frontier_paper.png" in md
@@ -294,29 +332,36 @@ def test_evaluate_writes_summary_csv_with_the_required_columns(tmp_path, capsys)
 
 
 def _check_ceiling_columns(columns, rows, md):
-    """summary.csv's yardsticks: the committed results' family means, empty elsewhere."""
-    assert columns[-2:] == ["fraction_of_ceiling", "headroom_closed"]
+    """summary.csv's yardsticks: rows of their own for the committed ceiling sets."""
+    assert columns[-5:] == ["fraction_of_ceiling", "headroom_closed", "n_used",
+                            "frontier_inside", "headroom_pct_passive"]
     by = {(r["controller"], r["plant"], r["family"]): r for r in rows}
-    fr, hc = _recomputed("skyhook_continuous", "field", "iso")
-    row = by[("skyhook_continuous", "field", "iso")]
-    assert float(row["fraction_of_ceiling"]) == pytest.approx(fr, rel=1e-5)
-    assert float(row["headroom_closed"]) == pytest.approx(hc, rel=1e-5)
-    for fam in ("all", "heldout"):  # not in the committed subset
+    for fam in ("sine", "bump", "iso", "all", "heldout"):  # whole-family rows: none
         assert by[("skyhook_continuous", "paper", fam)]["fraction_of_ceiling"] == ""
-        assert by[("skyhook_continuous", "paper", fam)]["headroom_closed"] == ""
-    mpc = by[("mpc_preview", "paper", "bump")]
-    assert float(mpc["headroom_closed"]) == pytest.approx(
-        _recomputed("mpc_preview", "paper", "bump")[1], rel=1e-5)
-    assert mpc["objective"] == mpc["frontier_gain"] == mpc["n_episodes"] == ""
-    assert float(by[("ceiling", "field", "sine")]["fraction_of_ceiling"]) == 1.0
-    assert not any(k[1:] == ("paper", "all") for k in by if k[0] in ceiling.OFFLINE)
+        assert by[("skyhook_continuous", "paper", fam)]["headroom_pct_passive"] == ""
+    y = _recomputed("skyhook_continuous", "field", "iso")
+    row = by[("skyhook_continuous", "field", ceiling.set_name("iso"))]
+    assert float(row["fraction_of_ceiling"]) == pytest.approx(y[0], rel=1e-5)
+    assert float(row["headroom_pct_passive"]) == pytest.approx(y[2], rel=1e-5)
+    if y[2] >= ceiling.MIN_HEADROOM_PCT:
+        assert float(row["headroom_closed"]) == pytest.approx(y[1], rel=1e-5)
+    else:
+        assert row["headroom_closed"] == ""
+    assert row["objective"] == row["frontier_gain"] == ""
+    assert int(row["n_episodes"]) == len(ceiling.load().sets()[("field", "iso")])
+    mpc = by[("mpc_preview", "paper", ceiling.set_name("bump"))]
+    assert mpc["objective"] == mpc["frontier_gain"] == ""
+    assert float(by[("ceiling", "field", ceiling.set_name("sine"))]["fraction_of_ceiling"]) == 1.0
+    assert not any(k[2] in ("all", "heldout") for k in by if k[0] in ceiling.OFFLINE)
     assert f"## {report.CEILING_TITLE}" in md
     assert ceiling.load().meta["code_version"] in md
-    assert "not a proven global bound" in md and "of the headroom" in md
+    assert "not a proven global bound" in md and "Per road and case" in md
+    assert "1/a_ref" in md  # what the MPC rows are given
 
 
 def _recomputed(controller, plant, family):
-    """(fraction_of_ceiling, headroom_closed) from ceiling.csv, by hand."""
+    """(fraction_of_ceiling, headroom_closed, headroom in % of passive) from ceiling.csv,
+    by hand."""
     text = (ceiling.DATA / ceiling.CSV_NAME).read_text()
     rets = {}
     for r in csv.DictReader(text.splitlines()):
@@ -325,47 +370,54 @@ def _recomputed(controller, plant, family):
     j = {k: np.mean(v) for k, v in rets.items()}
     assert len(rets[controller]) == len(rets["ceiling"]) >= 2
     return ((j[controller] - j["passive"]) / (j["ceiling"] - j["passive"]),
-            (j[controller] - j["best_constant"]) / (j["ceiling"] - j["best_constant"]))
+            (j[controller] - j["best_constant"]) / (j["ceiling"] - j["best_constant"]),
+            100 * (j["ceiling"] - j["best_constant"]) / abs(j["passive"]))
 
 
-CEILING_CSV = """scenario,plant,family,duration,controller,episode_return
-paper-iso-a,paper,iso,2.0,passive,-100
-paper-iso-a,paper,iso,2.0,best_constant,-60
-paper-iso-a,paper,iso,2.0,law,-70
-paper-iso-a,paper,iso,2.0,mpc_preview,-40
-paper-iso-a,paper,iso,2.0,only_here,-50
-paper-iso-a,paper,iso,2.0,ceiling,-20
-paper-iso-b,paper,iso,2.0,passive,-200
-paper-iso-b,paper,iso,2.0,best_constant,-100
-paper-iso-b,paper,iso,2.0,law,-110
-paper-iso-b,paper,iso,2.0,mpc_preview,-80
-paper-iso-b,paper,iso,2.0,ceiling,-60
+CEILING_CSV = """scenario,plant,family,road,axle,load,duration,controller,episode_return
+paper-iso-a,paper,iso,ISO D,front,full,2.0,passive,-100
+paper-iso-a,paper,iso,ISO D,front,full,2.0,best_constant,-60
+paper-iso-a,paper,iso,ISO D,front,full,2.0,law,-70
+paper-iso-a,paper,iso,ISO D,front,full,2.0,mpc_preview,-40
+paper-iso-a,paper,iso,ISO D,front,full,2.0,only_here,-50
+paper-iso-a,paper,iso,ISO D,front,full,2.0,ceiling,-20
+paper-iso-b,paper,iso,ISO C,rear,empty,2.0,passive,-200
+paper-iso-b,paper,iso,ISO C,rear,empty,2.0,best_constant,-100
+paper-iso-b,paper,iso,ISO C,rear,empty,2.0,law,-110
+paper-iso-b,paper,iso,ISO C,rear,empty,2.0,mpc_preview,-80
+paper-iso-b,paper,iso,ISO C,rear,empty,2.0,ceiling,-95
 """
 
 
-def test_ceiling_yardsticks_use_the_family_means():
+def test_ceiling_yardsticks_use_the_set_means_and_withhold_small_headroom():
     c = ceiling.parse(CEILING_CSV, {"code_version": "abc"})
-    # means: passive -150, best constant -80, law -90, MPC -60, ceiling -40
-    assert c.yardsticks("law", "paper", "iso") == pytest.approx((60 / 110, -10 / 40))
-    assert c.yardsticks("mpc_preview", "paper", "iso") == pytest.approx((90 / 110, 20 / 40))
-    assert c.yardsticks("ceiling", "paper", "iso") == pytest.approx((1.0, 1.0))
+    # means: passive -150, best constant -80, law -90, MPC -60, ceiling -57.5
+    y = c.yardsticks("law", "paper", "iso")
+    assert y.fraction_of_ceiling == pytest.approx(60 / 92.5)
+    assert y.headroom_pct_passive == pytest.approx(100 * 22.5 / 150)
+    assert y.headroom_closed == pytest.approx(-10 / 22.5)
+    assert c.yardsticks("ceiling", "paper", "iso").fraction_of_ceiling == 1.0
     for key in (("only_here", "paper", "iso"), ("law", "field", "iso"), ("law", "paper", "all")):
-        assert all(math.isnan(v) for v in c.yardsticks(*key)), key
-    table = [{"controller": "law", "plant": "paper", "family": "iso"},
-             {"controller": "law", "plant": "paper", "family": "all"}]
-    ceiling.add_yardsticks(table, c)
-    assert table[0]["headroom_closed"] == pytest.approx(-0.25)
-    assert math.isnan(table[1]["fraction_of_ceiling"])
-    extra = ceiling.offline_rows(table, c)
-    assert [(r["controller"], r["family"]) for r in extra] == [
-        ("best_constant", "iso"), ("mpc_preview", "iso"), ("ceiling", "iso")]
+        assert math.isnan(c.yardsticks(*key).fraction_of_ceiling), key
+    # scenario b alone: headroom 5 % of passive's cost -> headroom closed withheld
+    b = c.scenario_yardsticks("law", "paper-iso-b")
+    assert b.headroom_pct_passive == pytest.approx(2.5) and b.small_headroom
+    assert math.isnan(b.headroom_closed) and math.isfinite(b.fraction_of_ceiling)
+    assert c.roads("paper", "iso") == ["ISO D", "ISO C"]
+    table = [{"controller": "law", "label": "Law", "plant": "paper", "family": "iso"}]
+    rows = ceiling.summary_rows(table, c)
+    assert [(r["controller"], r["family"]) for r in rows] == [
+        ("law", "ceiling:iso"), ("best_constant", "ceiling:iso"),
+        ("mpc_preview", "ceiling:iso"), ("ceiling", "ceiling:iso")]
+    assert rows[0]["label"] == "Law" and rows[0]["n_episodes"] == 2
+    assert rows[0]["headroom_closed"] == pytest.approx(-10 / 22.5)
 
 
 def test_ceiling_file_errors_name_the_column_and_the_line():
     with pytest.raises(ValueError, match=r"missing column\(s\) \['episode_return'\]"):
         ceiling.parse("scenario,plant,family,duration,controller\n")
     with pytest.raises(ValueError, match="line 3: episode_return 'x'"):
-        ceiling.parse(CEILING_CSV.splitlines()[0] + "\n" + "\n".join(
+        ceiling.parse("scenario,plant,family,duration,controller,episode_return\n" + "\n".join(
             ["s,paper,iso,2,passive,-1", "s,paper,iso,2,ceiling,x"]) + "\n")
 
 
@@ -376,13 +428,16 @@ def test_ceiling_section_prose_follows_the_numbers():
                       rollout.Policy("law", "Law", None, kind="law", best=True),
                       rollout.Policy("agent:x", "agent x", None, kind="agent")]}
     text = "\n".join(report.ceiling_section(c, pols))
-    assert "`paper-iso-a`, `paper-iso-b`" in text and "2 s episodes" in text
+    assert "on 2 short scenarios (2 s episodes" in text
     assert "code version `abc`" in text and "not a proven global bound" in text
-    assert ("Law (the best law on the training roads) closes -0.25 of the headroom, so it is "
-            "worse than the best constant opening (0.55 of the ceiling's gain") in text
-    assert "MPC with road preview (full state, offline) closes 0.50 of the headroom (0.82" in text
+    assert ("Law (the best law on the validation roads) closes -0.44 of the headroom, so it "
+            "is worse than the best constant opening (0.65 of the ceiling's gain") in text
+    assert "MPC with road preview (full state, offline) closes 0.89 of the headroom" in text
     assert "MPC without preview (full state, offline): not in the committed results" in text
-    assert "| Law (the best law on the training roads) | 0.55 / -0.25 |" in text
+    assert "| Law (the best law on the validation roads) | 0.65 / -0.44 |" in text
+    assert "| headroom [% of passive's cost] | 15.0 |" in text
+    assert "2 scenarios on 2 roads (ISO D, ISO C)" in text
+    assert "| ISO C | rear empty | 2.5 | 0.86 / n/a | 1.14 / n/a |" in text  # 2.5 % < 10 %
     assert "Not in the committed results (no yardsticks): agent x." in text
     empty = "\n".join(report.ceiling_section(None, pols))
     assert "No committed ceiling results" in empty
@@ -410,7 +465,8 @@ def test_gains_files_were_tuned_for_this_objective_on_training_roads(plant):
     assert "training_scenarios" in meta["procedure"]
     laws = meta["laws"]
     assert set(laws) == set(evaluate.LAWS)
-    assert meta["best_law"] == max(laws, key=lambda k: laws[k]["objective"])
+    assert meta["best_law"] == max(laws, key=lambda k: laws[k]["validation_objective"])
+    assert evaluate.best_law(plant) == meta["best_law"]
     gains = controllers.load_gains(plant=plant)["best_passive"]
     for axle in ("front", "rear"):
         env = {"axle": axle, "plant": plant} if rollout._plant_axis() else {"axle": axle}

@@ -16,7 +16,6 @@ or passed in as a :class:`~hps_gym.analysis.rollout.Policy` to :func:`evaluate`.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -59,14 +58,16 @@ def _gains_meta(plant: str, gains_file: str | Path | None = None) -> Mapping[str
 
 def best_law(plant: str, gains_file: str | Path | None = None, model_based: bool = False
              ) -> str:
-    """The law with the highest training objective on a plant (from its gains file;
-    skyhook continuous when the file records none); ``model_based``: among the laws
-    that read the plant's parameters."""
+    """The law with the highest objective on the validation roads on a plant (its gains
+    file's ``validation_objective``, written by ``scripts/tune_classical.py``; skyhook
+    continuous when the file records none); ``model_based``: among the laws that read
+    the plant's parameters. Never chosen on the evaluation or held-out roads."""
     laws = _gains_meta(plant, gains_file).get("laws", {}) or {}
-    ok = {k: v for k, v in laws.items() if not (model_based and k in MODEL_FREE)}
+    ok = {k: v for k, v in laws.items() if not (model_based and k in MODEL_FREE)
+          and "validation_objective" in v}
     if not ok:
         return "skyhook_continuous"
-    return max(ok, key=lambda k: ok[k].get("objective", -math.inf))
+    return max(ok, key=lambda k: ok[k]["validation_objective"])
 
 
 def _law(key: str, plant: str, gains_file: Path | None, label: str | None = None,
@@ -167,12 +168,12 @@ def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = Non
         if obj is not None and callable(getattr(obj, "predict", None)):
             name = Path(spec).name or spec
             kwargs = dict(getattr(obj, "env_kwargs", None) or {})
-            trained = kwargs.pop("reward", None)
-            knows = _agent_knows(kwargs, getattr(obj, "meta", None) or {})
-            if trained:
-                knows += f"; trained for another reward ({_short(trained)})"
+            knows, payloads = _agent_knows(obj, kwargs)
+            kwargs.pop("reward", None)
+            kwargs.pop("plant", None)
             return Policy(f"agent:{name}", f"agent {name}", lambda env, o=obj: _fresh(o),
-                          env_kwargs=kwargs, knows=knows, kind="agent")
+                          env_kwargs=kwargs, knows=knows, kind="agent",
+                          trained_payloads=payloads)
     _note(f"agent {spec!r} could not be loaded ({'; '.join(errors)}); skipping")
     return None
 
@@ -186,23 +187,21 @@ def _fresh(policy: Any) -> Any:
     return policy
 
 
-def _agent_knows(kwargs: dict[str, Any], meta: Mapping[str, Any]) -> str:
-    """What an agent observes and what it was trained on (pops ``plant`` from kwargs)."""
-    sees = "sensors only" if kwargs.get("observation", "sensors") == "sensors" else "full state"
-    if kwargs.get("strut_pressure"):
-        sees = "sensors and strut pressure"
-    if kwargs.get("preview"):
-        sees += " and road preview"
-    plant = kwargs.pop("plant", "paper")
-    if (meta.get("config") or {}).get("randomize"):
-        return f"{sees}; one policy for both plants, every axle and payload; " \
-            "trained on randomised plants"
-    return f"{sees}; one policy for every axle and payload; trained on the {plant} plant"
-
-
-def _short(reward: Mapping[str, Any]) -> str:
-    return ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}"
-                     for k, v in reward.items())
+def _agent_knows(obj: Any, kwargs: Mapping[str, Any]) -> tuple[str, bool]:
+    """(``knows`` text, trained on randomised payloads) of an agent: its own
+    ``describe()`` (what it observes and was trained on, from its files) when it has one,
+    else what its env keywords say it observes, with its training unknown."""
+    describe = getattr(obj, "describe", None)
+    if callable(describe):
+        d = describe()
+        return d.knows, bool(d.trained_payloads)
+    sees = "full state" if kwargs.get("observation", "sensors") == "full" else "sensors"
+    text = f"{sees} (from its env keywords); its training is not recorded"
+    reward = kwargs.get("reward")
+    if reward:
+        items = ", ".join(f"{k} {v}" for k, v in dict(reward).items())
+        text += f"; its env keywords name another reward ({items})"
+    return text, False
 
 
 def scenarios(quick: bool = False, seeds: int | None = None,

@@ -54,8 +54,10 @@ class Policy:
         knows: What the controller knows (e.g. "exact plant, axle and load").
         kind: ``"passive"``, ``"fixed"``, ``"law"`` or ``"agent"``.
         gains: Its gains or opening, for the report.
-        best: The plant's best law on the training roads (the report's yardstick for
+        best: The plant's best law on the validation roads (the report's yardstick for
             the agents).
+        trained_payloads: An agent whose training randomised the payload (so the
+            held-out mid payload is not held out for it).
     """
 
     key: str
@@ -66,6 +68,7 @@ class Policy:
     kind: str = "law"
     gains: Mapping[str, Any] = field(default_factory=dict)
     best: bool = False
+    trained_payloads: bool = False
 
 
 class FixedActions:

@@ -1,23 +1,30 @@
 """The versioned road sets of the benchmark: training, validation, evaluation, held-out.
 
-Four disjoint sets, each a list of :class:`Scenario` (one episode: road, axle, load,
-seed, duration, metric window):
+Four sets, each a list of :class:`Scenario` (one episode: road, axle, load, seed,
+duration, metric window), disjoint in road shape (:func:`road_shape`: no training road
+has the shape of a validation, evaluation or held-out road, and the validation roads
+are none of the evaluation or held-out ones):
 
 * :func:`training_scenarios` - the only roads any tuning may use (the best fixed
   opening, the classical laws' gains): roads drawn from the env's default
   distribution (not the suite's exact roads) and ISO 8608 C-E roads at
   ``TRAINING_SPEEDS`` with profile seeds in ``[0, TRAINING_SEED_LIMIT)``.
 * :func:`validation_scenarios` - for choosing between tuned candidates (model
-  selection, early stopping): other sine frequencies, bump speeds and ISO seeds.
+  selection, early stopping, the "best law" of any table): sine frequencies and
+  amplitudes and bump speeds off the training grid, other ISO seeds.
 * :func:`evaluation_suite` - the benchmark's three in-distribution families
   ``sine``, ``bump`` and ``iso`` on the front and rear strut, full and empty.
 * :func:`heldout_scenarios` - the ``heldout`` family that no tuning sees: ISO
   classes B and F, speeds outside ``TRAINING_SPEEDS``, bumps higher and longer
   than any training bump, and a mid payload.
 
-Seeds index road realisations (ISO profile, sine phase, bump period); they are the
-replication unit of every interval in the report. :func:`suite_fingerprint` hashes
-a scenario list; ``tests/test_analysis.py`` pins it per :data:`SUITE_VERSION`.
+Seeds index road realisations, all random draws by seed: the ISO 8608 profile (its
+seed), the sine phase (uniform in [0, 2 pi)) and the bump period (uniform in
+:data:`BUMP_PERIODS`), drawn from ``numpy.random.default_rng((base, k))`` for seed k
+(:func:`seed_draws`), one draw per seed shared by every road of the family. They are
+the replication unit of every interval in the report, so an interval is sampling
+uncertainty over road realisations. :func:`suite_fingerprint` hashes a scenario list;
+``tests/test_analysis.py`` pins it per :data:`SUITE_VERSION`.
 """
 
 from __future__ import annotations
@@ -33,11 +40,12 @@ import numpy as np
 
 __all__ = [
     "AXLE_LOADS", "EVAL_ISO_SEED_BASE", "FAMILIES", "HELDOUT_ISO_SEED_BASE", "N_SEEDS",
-    "SUITE_VERSION", "Scenario", "evaluation_suite", "heldout_scenarios", "suite_fingerprint",
-    "training_scenarios", "validation_scenarios",
+    "SUITE_VERSION", "Scenario", "evaluation_suite", "heldout_scenarios", "held_out_shapes",
+    "road_shape", "seed_draws", "suite_fingerprint", "training_scenarios",
+    "validation_scenarios",
 ]
 
-SUITE_VERSION = "2"
+SUITE_VERSION = "3"
 """Version of :func:`evaluation_suite` and :func:`heldout_scenarios`; bump it whenever a
 scenario changes (the fingerprint test fails otherwise)."""
 
@@ -53,6 +61,12 @@ TRAINING_SEED = 20240
 """Seed of the generator that draws the training road set."""
 TRAINING_SPEEDS = (6.0, 14.0)
 """Speed range of the training ISO roads [m/s]."""
+EVAL_DRAW_BASE = 2631
+"""Generator key of the evaluation and held-out sine phases and bump periods."""
+VALIDATION_DRAW_BASE = 2632
+"""Generator key of the validation sine phases and bump periods."""
+BUMP_PERIODS = (2.0, 3.0)
+"""Range of the time between the bumps of a series [s] (uniform draw per seed)."""
 
 SINE_FREQUENCIES = (1.0, 2.0, 3.0, 4.0)
 SINE_AMPLITUDE = 0.05
@@ -118,16 +132,28 @@ class Scenario:
         return f"{self.road_name}, {self.axle} {load}"
 
 
-def _sine(fam: str, f: float, k: int, axle: str, load: Any, n: int = N_SEEDS) -> Scenario:
-    road = {"type": "sine", "frequency": f, "amplitude": SINE_AMPLITUDE,
-            "phase": 2.0 * math.pi * k / n}
-    return Scenario(fam, f"sine {f:g} Hz", axle, load, k, road, SHORT, WARMUP)
+def seed_draws(k: int, base: int = EVAL_DRAW_BASE) -> tuple[float, float]:
+    """(sine phase [rad], bump period [s]) of seed k: uniform draws from
+    ``numpy.random.default_rng((base, k))`` in [0, 2 pi) and :data:`BUMP_PERIODS`, rounded
+    to 6 digits (so that the scenarios print and hash exactly)."""
+    rng = np.random.default_rng((base, k))
+    phase = float(rng.uniform(0.0, 2.0 * math.pi))
+    period = float(rng.uniform(*BUMP_PERIODS))
+    return round(phase, 6), round(period, 6)
+
+
+def _sine(fam: str, f: float, k: int, axle: str, load: Any, amplitude: float = SINE_AMPLITUDE,
+          base: int = EVAL_DRAW_BASE, name: str = "sine", duration: float = SHORT) -> Scenario:
+    road = {"type": "sine", "frequency": f, "amplitude": amplitude,
+            "phase": seed_draws(k, base)[0]}
+    label = f"{name} {f:g} Hz" + ("" if amplitude == SINE_AMPLITUDE else f" {100 * amplitude:g} cm")
+    return Scenario(fam, label, axle, load, k, road, duration, WARMUP)
 
 
 def _bump(fam: str, v: float, k: int, axle: str, load: Any, height: float = BUMP_HEIGHT,
-          length: float = BUMP_LENGTH) -> Scenario:
+          length: float = BUMP_LENGTH, base: int = EVAL_DRAW_BASE) -> Scenario:
     road = {"type": "half_sine", "height": height, "length": length, "speed": v,
-            "start": v * 1.0, "count": 3, "spacing": v * (2.0 + 0.25 * k)}
+            "start": v * 1.0, "count": 3, "spacing": round(v * seed_draws(k, base)[1], 6)}
     name = f"bump {v:g} m/s" if height == BUMP_HEIGHT and length == BUMP_LENGTH else \
         f"bump {100 * height:g} cm x {length:g} m {v:g} m/s"
     return Scenario(fam, name, axle, load, k, road, SHORT, BUMP_WARMUP)
@@ -154,12 +180,13 @@ def evaluation_suite(version: str = SUITE_VERSION, quick: bool = False,
                      seeds: int | None = None) -> list[Scenario]:
     """The evaluation suite: families ``sine``, ``bump``, ``iso``.
 
-    Version "2" (seeds k = 0 .. N_SEEDS - 1 per road and strut):
+    Version "3" (seeds k = 0 .. N_SEEDS - 1 per road and strut, random draws):
 
-    * ``sine``: the paper's sine roads (Eq. 14) at 1, 2, 3, 4 Hz, q0 = 0.05 m, phase
-      2 pi k / 5; 13 s, metrics on t >= 3 s;
+    * ``sine``: the paper's sine roads (Eq. 14) at 1, 2, 3, 4 Hz, q0 = 0.05 m, the
+      phase of seed k (:func:`seed_draws`); 13 s, metrics on t >= 3 s;
     * ``bump``: three half-sine bumps (Eq. 15, q0 = 0.065 m, L_E = 0.64 m) at 2, 5,
-      10 m/s, the first at 1 s, period 2 + 0.25 k s; 13 s, metrics on t >= 0.5 s;
+      10 m/s, the first at 1 s, then one every period of seed k (:func:`seed_draws`,
+      2-3 s); 13 s, metrics on t >= 0.5 s;
     * ``iso``: ISO 8608 classes C, D, E at 8 and 12 m/s, profile seed
       EVAL_ISO_SEED_BASE + k (the same realisation on every class and speed);
       23 s, metrics on t >= 3 s;
@@ -232,16 +259,23 @@ def suite_fingerprint(scenarios: Sequence[Scenario] | None = None) -> str:
     return hashlib.sha256(json.dumps(items, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def is_suite_road(road: Mapping[str, Any]) -> bool:
-    """True if a deterministic road is one of the evaluation or held-out roads (any timing)."""
-    if road.get("type") == "sine":
-        return (road.get("frequency") in SINE_FREQUENCIES
-                and road.get("amplitude") == SINE_AMPLITUDE)
-    if road.get("type") == "half_sine":
-        shape = (road.get("height"), road.get("length"))
-        return ((road.get("speed") in BUMP_SPEEDS and shape == (BUMP_HEIGHT, BUMP_LENGTH))
-                or shape == HELDOUT_BUMP[:2])
-    return False
+TIMING_FIELDS = ("phase", "start", "start_time", "spacing", "period", "count")
+"""Road fields that place a road in time (where a sine starts its cycle, when the bumps
+come), not its shape."""
+
+
+def road_shape(road: Mapping[str, Any]) -> tuple:
+    """The road without its timing fields (:data:`TIMING_FIELDS`), as a hashable key:
+    type, then every other field. Two roads of one shape excite the strut alike at
+    every time; an ISO 8608 road's shape includes its profile seed."""
+    return tuple(sorted((k, v) for k, v in road.items() if k not in TIMING_FIELDS))
+
+
+def held_out_shapes() -> frozenset[tuple]:
+    """The shapes (:func:`road_shape`) of every validation, evaluation and held-out road:
+    the ones no training road may have."""
+    scen = [*validation_scenarios(), *evaluation_suite(), *heldout_scenarios()]
+    return frozenset(road_shape(x.road) for x in scen)
 
 
 def training_scenarios(n_default: int = 8, n_iso: int = 6, seed: int = TRAINING_SEED,
@@ -250,7 +284,8 @@ def training_scenarios(n_default: int = 8, n_iso: int = 6, seed: int = TRAINING_
 
     For each strut and load of :data:`AXLE_LOADS`: ``n_default`` roads drawn from the
     env's default distribution (``hps_gym.envs.road_dist.DEFAULT_ROADS``: paper sine
-    roads and bump series), skipping the suite's exact roads, and ``n_iso`` ISO 8608
+    roads and bump series), skipping every road with the shape of a validation,
+    evaluation or held-out road (:func:`held_out_shapes`), and ``n_iso`` ISO 8608
     roads (classes C, D, E in turn, speed uniform in :data:`TRAINING_SPEEDS`, profile
     seed in [0, TRAINING_SEED_LIMIT)). Drawn from ``numpy.random.default_rng(seed)``;
     metrics on t >= 3 s.
@@ -259,12 +294,13 @@ def training_scenarios(n_default: int = 8, n_iso: int = 6, seed: int = TRAINING_
 
     rng = np.random.default_rng(seed)
     sampler = RoadSampler(DEFAULT_ROADS, duration)
+    taken = held_out_shapes()
     out: list[Scenario] = []
     for axle, load in AXLE_LOADS:
         k = 0
         while k < n_default:
             road = sampler.sample(rng).to_dict()
-            if is_suite_road(road):
+            if road_shape(road) in taken:
                 continue
             fam = "sine" if road["type"] == "sine" else "bump"
             out.append(Scenario(fam, f"train {fam} {k}", axle, load, len(out), road, duration,
@@ -280,26 +316,37 @@ def training_scenarios(n_default: int = 8, n_iso: int = 6, seed: int = TRAINING_
     return out
 
 
+VALIDATION_SINES = (1.6, 3.4)
+"""Validation sine frequencies [Hz] (off the 0.25 Hz grid of the training roads)."""
+VALIDATION_SINE_AMPLITUDE = 0.035
+"""Validation sine amplitude [m] (off the 1 cm grid of the training roads)."""
+VALIDATION_BUMP_SPEEDS = (3.5, 8.5)
+"""Validation bump speeds [m/s] (off the 1 m/s grid of the training roads)."""
+VALIDATION_ISO = (("C", 13.0), ("E", 7.0))
+"""Validation ISO 8608 roads (class, speed [m/s])."""
+
+
 def validation_scenarios(seeds: int = 2) -> list[Scenario]:
     """Validation roads (for model selection; never used to report a result).
 
-    Sine roads at 1.5 and 3.5 Hz (q0 = 0.04 m), the paper's bump at 3 and 8 m/s,
-    ISO C and E at 7 and 13 m/s (profile seeds VALIDATION_ISO_SEED_BASE + k), each
-    strut and load, ``seeds`` seeds; 10 s, metrics on t >= 3 s.
+    Sine roads at 1.6 and 3.4 Hz (q0 = 0.035 m), the paper's bump at 3.5 and 8.5 m/s
+    (phases and bump periods drawn per seed from their own generator key,
+    :data:`VALIDATION_DRAW_BASE`), ISO C at 13 m/s and E at 7 m/s (profile seeds
+    VALIDATION_ISO_SEED_BASE + k), each strut and load, ``seeds`` seeds; 10 s, metrics on
+    t >= 3 s (0.5 s on bumps). None of these has the shape of a training, evaluation or
+    held-out road (:func:`road_shape`).
     """
     out: list[Scenario] = []
     for axle, load in AXLE_LOADS:
         for k in range(seeds):
-            for f in (1.5, 3.5):
-                road = {"type": "sine", "frequency": f, "amplitude": 0.04,
-                        "phase": math.pi * k / seeds}
-                out.append(Scenario("val", f"val sine {f:g} Hz", axle, load, k, road, 10.0,
-                                    WARMUP))
-            out += [Scenario("val", f"val bump {v:g} m/s", axle, load, k,
-                             {**_bump("val", v, k, axle, load).road}, 10.0, BUMP_WARMUP)
-                    for v in (3.0, 8.0)]
+            out += [_sine("val", f, k, axle, load, VALIDATION_SINE_AMPLITUDE,
+                          VALIDATION_DRAW_BASE, "val sine", 10.0) for f in VALIDATION_SINES]
+            for v in VALIDATION_BUMP_SPEEDS:
+                b = _bump("val", v, k, axle, load, base=VALIDATION_DRAW_BASE)
+                out.append(Scenario("val", f"val bump {v:g} m/s", axle, load, k, b.road, 10.0,
+                                    BUMP_WARMUP))
             out += [Scenario("val", f"val ISO {c} {v:g} m/s", axle, load, k,
                              {"type": "iso8608", "class": c, "speed": v,
                               "seed": VALIDATION_ISO_SEED_BASE + k}, 10.0, WARMUP)
-                    for c, v in (("C", 13.0), ("E", 7.0))]
+                    for c, v in VALIDATION_ISO]
     return out

@@ -7,13 +7,23 @@ rows of ``summary.csv`` (:data:`SUMMARY_COLUMNS`) and the frontier curves the
 figures draw. Families: ``sine``, ``bump``, ``iso``, ``heldout`` and ``all`` (the
 three evaluation families together; the held-out family is never in ``all``).
 
+``all`` is a stratified estimate (:func:`hps_gym.analysis.statistics.stratified`):
+each evaluation family's mean and variance over its own seeds, combined with equal
+weights (one third each); seeds of different families are not paired. Its ``n_seeds``
+is the total over the families.
+
 The frontier gain is per family (there is no frontier of ``all``: the fixed
-openings' trade-off differs between families). The sign rule: a change metric is
-reported for ``all`` only when its mean change has the same sign in every
-evaluation family; otherwise the ``all`` value is left
-empty and the metric is named in the ``withheld`` column (averaging +47 % and -61 %
-into a small number would hide both). The objective is the declared benchmark
-score and is always averaged (per episode, equal weights).
+openings' trade-off differs between families) and is measured against the openings
+the valve can make (:func:`curves` marks each swept opening ``inside`` or not); the
+sweep's openings past the range give a hypothetical frontier, and ``frontier_inside``
+says whether the valve's frontier is the whole frontier at the controller's tire load.
+The sign rule: a change metric is reported for ``all`` only when its mean change has
+the same sign in every evaluation family; otherwise the ``all`` value is left empty
+and the metric is named in the ``withheld`` column (averaging +47 % and -61 % into a
+small number would hide both). The objective is the declared benchmark score and is
+always reported. ``n_used`` is the smallest number of seeds behind any interval of a
+row (below ``n_seeds`` where a seed's frontier is undefined at the controller's tire
+load).
 """
 
 from __future__ import annotations
@@ -25,11 +35,12 @@ from typing import Any
 import numpy as np
 
 from hps_gym.analysis import statistics as st
-from hps_gym.analysis.frontier import frontier_gain
+from hps_gym.analysis.frontier import frontier_at, frontier_gain
 from hps_gym.analysis.metrics import KINDS
 from hps_gym.analysis.suite import FAMILIES
 
-__all__ = ["FAMILY_ORDER", "SUMMARY_COLUMNS", "curves", "summarise"]
+__all__ = ["FAMILY_ORDER", "LATER_COLUMNS", "SUMMARY_COLUMNS", "curves", "frontier_inside",
+           "strata", "summarise"]
 
 Row = Mapping[str, Any]
 REFERENCE = "passive"
@@ -47,9 +58,13 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
     "wk_change_lo", "wk_change_hi", "dlc_change_lo", "dlc_change_hi", "vdv_change",
     "valve_activity", "wk_100hz_error_max", "n_seeds", "n_episodes", "withheld",
 )
-"""Columns of :func:`summarise`'s rows; ``summary.csv`` adds ``fraction_of_ceiling`` and
-``headroom_closed`` at the end (:mod:`hps_gym.analysis.ceiling`, a step after
-:func:`summarise` that reads the same rows)."""
+"""Columns of :func:`summarise`'s rows in ``summary.csv``'s order; the file then has the
+ceiling's ``fraction_of_ceiling`` and ``headroom_closed`` (:mod:`hps_gym.analysis.ceiling`),
+:data:`LATER_COLUMNS` and ``headroom_pct_passive``."""
+LATER_COLUMNS: tuple[str, ...] = ("n_used", "frontier_inside")
+"""Columns of :func:`summarise`'s rows that ``summary.csv`` writes after the ceiling's."""
+STRATA = FAMILIES
+"""The families the ``all`` row combines (equal weights)."""
 
 
 def family_cases(rows: Sequence[Row]) -> dict[str, list[str]]:
@@ -65,6 +80,16 @@ def family_cases(rows: Sequence[Row]) -> dict[str, list[str]]:
     return {f: out[f] for f in FAMILY_ORDER if f in out}
 
 
+def strata(fams: Mapping[str, Sequence[str]], fam: str,
+           have: set[str] | None = None) -> dict[str, list[str]]:
+    """The cases an estimate of family ``fam`` averages over, as strata: ``{fam: cases}``,
+    or for ``all`` one stratum per evaluation family (:data:`STRATA`). ``have``: keep only
+    these cases (those a controller ran)."""
+    keys = [f for f in STRATA if f in fams] if fam == "all" else [fam]
+    out = {f: [c for c in fams[f] if have is None or c in have] for f in keys}
+    return {f: c for f, c in out.items() if c}
+
+
 def _seed_point(rows: Sequence[Row], controller: str, cases: Sequence[str]
                 ) -> dict[int, tuple[float, float, float]]:
     """Per seed (tire-load ratio, Wk ratio, seconds on the stops) over the cases."""
@@ -78,7 +103,7 @@ def _seed_point(rows: Sequence[Row], controller: str, cases: Sequence[str]
 def curves(rows: Sequence[Row]) -> dict[tuple[str, str], list[dict[str, Any]]]:
     """The passive curve per (plant, family): one point per swept opening.
 
-    Each point: ``diameter`` [m], ``inside`` (within the valve's range), ``dlc`` and
+    Each point: ``diameter`` [m], ``inside`` (an opening the valve can make), ``dlc`` and
     ``wk`` (geometric-mean ratios to the paper's strut, means over seeds), ``stops``
     [s per episode], ``objective`` [%] (NaN past the range) and ``per_seed``
     {seed: (dlc, wk)} for the intervals.
@@ -113,33 +138,63 @@ def curves(rows: Sequence[Row]) -> dict[tuple[str, str], list[dict[str, Any]]]:
 
 def _frontier_estimate(points: Sequence[Mapping[str, Any]],
                        seeds: Mapping[int, tuple[float, float, float]]) -> st.Estimate:
+    """The frontier gain per seed against the valve's openings (``inside`` points only),
+    with its interval; a seed whose tire load is below every opening's is dropped."""
+    inside = [p for p in points if p["inside"]]
     gains = []
     for s, (x_c, y_c, _) in seeds.items():
-        xy = [p["per_seed"][s] for p in points if s in p["per_seed"]]
+        xy = [p["per_seed"][s] for p in inside if s in p["per_seed"]]
         if xy:
             gains.append(frontier_gain([p[0] for p in xy], [p[1] for p in xy], x_c, y_c))
     return st.t_interval(gains)
 
 
+def frontier_inside(points: Sequence[Mapping[str, Any]], x_c: float) -> float:
+    """1.0 if at tire load ratio ``x_c`` the frontier of the valve's openings is the
+    frontier of every swept opening (no hypothetical orifice past the range is more
+    comfortable there), 0.0 if one is, NaN where the valve's frontier is undefined."""
+    inside = [p for p in points if p["inside"]]
+    if not inside:
+        return math.nan
+    f_in = frontier_at([p["dlc"] for p in inside], [p["wk"] for p in inside], x_c)
+    if not math.isfinite(f_in):
+        return math.nan
+    f_all = frontier_at([p["dlc"] for p in points], [p["wk"] for p in points], x_c)
+    return 0.0 if math.isfinite(f_all) and f_all < f_in * (1.0 - 1e-12) else 1.0
+
+
 def _row(rows: Sequence[Row], ctrl: str, label: str, plant: str, fam: str,
-         cases: Sequence[str], points: Sequence[Mapping[str, Any]] | None) -> dict[str, Any]:
+         cases: Mapping[str, Sequence[str]], points: Sequence[Mapping[str, Any]] | None
+         ) -> dict[str, Any]:
     obj = st.objective(rows, ctrl, REFERENCE, cases)
     out: dict[str, Any] = {"controller": ctrl, "label": label, "plant": plant, "family": fam,
                            "objective": obj.mean, "objective_lo": obj.low,
                            "objective_hi": obj.high, "n_seeds": obj.n}
+    used = [obj.n]
     for col, metric in CHANGES:
         e = st.change(rows, ctrl, metric, KINDS[metric], REFERENCE, cases)
         out[col], out[f"{col}_lo"], out[f"{col}_hi"] = e
+        used.append(e.n)
     for col, metric in VALUES:
         out[col] = st.mean_value(rows, ctrl, metric, cases).mean
     out["has_frontier"] = bool(points)
+    flat = [c for cs in cases.values() for c in cs]
+    out["frontier_n"], out["frontier_inside"] = 0, math.nan
     if points:
-        fg = _frontier_estimate(points, _seed_point(rows, ctrl, cases))
+        seeds = _seed_point(rows, ctrl, flat)
+        fg = _frontier_estimate(points, seeds)
         out["frontier_gain"], out["frontier_gain_lo"], out["frontier_gain_hi"] = fg
+        out["frontier_n"] = fg.n
+        if seeds:
+            out["frontier_inside"] = frontier_inside(
+                points, float(np.mean([v[0] for v in seeds.values()])))
+        if math.isfinite(fg.mean):
+            used.append(fg.n)
     else:
         out["frontier_gain"] = out["frontier_gain_lo"] = out["frontier_gain_hi"] = math.nan
-    sel = [r for r in rows if r["controller"] == ctrl and r["case"] in set(cases)]
+    sel = [r for r in rows if r["controller"] == ctrl and r["case"] in set(flat)]
     out["n_episodes"] = len(sel)
+    out["n_used"] = min(used)
     errs = [abs(r["aw_rms_100hz"] / r["aw_rms"] - 1.0) * 100.0 for r in sel
             if r.get("aw_rms", 0) > 0]
     out["wk_100hz_error_max"] = max(errs) if errs else math.nan
@@ -178,8 +233,8 @@ def summarise(rows: Sequence[Row], labels: Mapping[str, str] | None = None
         labels: Controller labels (default: each row's ``label``).
 
     Returns:
-        ``(table, curves)``: rows with :data:`SUMMARY_COLUMNS` (the sweep itself is
-        not a row) and :func:`curves`.
+        ``(table, curves)``: rows with :data:`SUMMARY_COLUMNS` and :data:`LATER_COLUMNS`
+        (the sweep itself is not a row) and :func:`curves`.
     """
     crv = curves(rows)
     table: list[dict[str, Any]] = []
@@ -190,8 +245,8 @@ def summarise(rows: Sequence[Row], labels: Mapping[str, str] | None = None
         fams = family_cases(prow)
         for ctrl in dict.fromkeys(r["controller"] for r in prow):
             have = {r["case"] for r in prow if r["controller"] == ctrl}
-            for fam, cases in fams.items():
-                cs = [c for c in cases if c in have]
+            for fam in fams:
+                cs = strata(fams, fam, have)
                 if cs:
                     table.append(_row(prow, ctrl, names[ctrl], plant, fam, cs,
                                       crv.get((plant, fam))))
