@@ -5,9 +5,10 @@ An exported agent is a folder with two small files:
 * ``policy.npz``: the deterministic actor's layers (weights and biases), the
   observation normaliser's mean and variance, and its clip and epsilon;
 * ``agent.yml``: the algorithm, the layer activations, the output transform,
-  the env keywords it was trained for (``env_kwargs``), the resolved training
-  config, the seed, the training budget and wall time, and the command that
-  reproduces it.
+  the env keywords it was trained for (``env_kwargs``), the full reward it was
+  trained for (``trained_reward``: every ``RewardConfig`` field and the rate of the
+  comfort filter), the resolved training config, the seed, the training budget and
+  wall time, and the command that reproduces it.
 
 Loading needs neither torch nor SB3 (so ``hps-gym evaluate`` stays light) and
 no replay buffer. :class:`ExportedPolicy` has SB3's ``predict`` signature and
@@ -127,6 +128,13 @@ class ExportedPolicy:
         """Forget the observation history (a no-op without frame stacking)."""
         if self._stack is not None:
             self._stack.reset()
+
+    def describe(self) -> Any:
+        """What the agent observes and what it was trained on, from its ``agent.yml``
+        (:func:`agents.describe.describe`)."""
+        from .describe import describe
+
+        return describe(self.env_kwargs, self.meta, self.frame_stack)
 
     def __repr__(self) -> str:
         sizes = [w.shape[0] for w, _ in self.layers]
@@ -266,6 +274,12 @@ def export_policy(model: Any, vecnormalize: Any, out_dir: str | Path, env_kwargs
         "env_kwargs": env_kwargs,
         **meta,
     }
+    if "trained_reward" not in info:
+        from .describe import reward_record
+
+        info["trained_reward"] = reward_record(env_kwargs.get("reward"),
+                                               env_kwargs.get("dt", 0.01),
+                                               env_kwargs.get("substeps", 10))
     with atomic_write(out / "agent.yml", "w") as fh:
         yaml.safe_dump(_plain(info), fh, sort_keys=False)
     return out

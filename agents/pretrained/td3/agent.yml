@@ -139,3 +139,18 @@ config:
   torch_threads: 1
   verbose: 0
   progress_bar: auto
+trained_reward:
+  comfort: 1.0
+  travel: 10.0
+  tire_load: 0.25
+  chatter: 0.1
+  termination: 2.0
+  normalization: passive
+  a_ref: 1.0
+  tire_ref: 0.25
+  a_ref_floor: 0.05
+  tire_ref_floor: 0.01
+  travel_onset: 0.6
+  comfort_rate_hz: 100.0
+# trained_reward: the reward this agent was trained for, in hps-gym of commit 0224fc2 (the one that added it;
+# its comfort filter ran at the control rate, 100 Hz).
