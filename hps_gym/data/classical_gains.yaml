@@ -6,61 +6,67 @@ version: 1
 meta:
   laws:
     skyhook_on_off:
-      objective: 31.765
+      objective: 32.7159
+      validation_objective: 37.4487
       terms:
-        return_comfort: -504.1237
-        return_travel: -38.2083
-        return_tire_load: -561.3931
-        return_chatter: -1.4752
-      evaluations: 82
+        return_comfort: -487.8043
+        return_travel: -35.6001
+        return_tire_load: -561.1216
+        return_chatter: -1.438
+      evaluations: 99
     skyhook_continuous:
-      objective: 35.2167
+      objective: 36.2362
+      validation_objective: 37.4273
       terms:
-        return_comfort: -321.8316
-        return_travel: -62.571
-        return_tire_load: -638.1752
-        return_chatter: -10.5868
-      evaluations: 15
-    groundhook:
-      objective: 13.2026
-      terms:
-        return_comfort: -565.7609
-        return_travel: -150.0802
-        return_tire_load: -653.0191
-        return_chatter: -7.352
+        return_comfort: -339.1237
+        return_travel: -52.0101
+        return_tire_load: -613.9283
+        return_chatter: -11.8932
       evaluations: 16
+    groundhook:
+      objective: 15.6611
+      validation_objective: 29.2723
+      terms:
+        return_comfort: -625.5884
+        return_travel: -141.4694
+        return_tire_load: -566.0284
+        return_chatter: -7.8137
+      evaluations: 15
     hybrid:
-      objective: 36.3984
+      objective: 39.1465
+      validation_objective: 41.8645
       terms:
-        return_comfort: -364.3281
-        return_travel: -53.5014
-        return_tire_load: -587.2728
-        return_chatter: -9.1724
-      evaluations: 102
+        return_comfort: -352.1292
+        return_travel: -53.987
+        return_tire_load: -558.3189
+        return_chatter: -8.7111
+      evaluations: 99
     add:
-      objective: 32.6707
+      objective: 34.0575
+      validation_objective: 43.8184
       terms:
-        return_comfort: -509.5423
-        return_travel: -68.3315
-        return_tire_load: -509.3595
-        return_chatter: -4.0115
-      evaluations: 77
+        return_comfort: -489.0002
+        return_travel: -67.991
+        return_tire_load: -508.2225
+        return_chatter: -5.0971
+      evaluations: 85
     mixed_sh_add:
-      objective: 39.8474
+      objective: 41.2715
+      validation_objective: 44.6461
       terms:
-        return_comfort: -398.2244
-        return_travel: -36.6979
-        return_tire_load: -528.0144
-        return_chatter: -5.5192
-      evaluations: 144
+        return_comfort: -374.003
+        return_travel: -34.9187
+        return_tire_load: -529.4125
+        return_chatter: -5.4709
+      evaluations: 142
   best_fixed_opening:
     front:
-      diameter_mm: 10.23
-      objective: 26.48
+      diameter_mm: 10.206
+      objective: 26.5066
       evaluations: 11
     rear:
-      diameter_mm: 10.765
-      objective: 31.5505
+      diameter_mm: 10.78
+      objective: 31.7453
       evaluations: 15
   best_law: mixed_sh_add
   plant: paper
@@ -70,27 +76,28 @@ meta:
     (56 episodes; never the evaluation suite or the held-out family). Laws: one gain
     set for every axle and load, a grid then Powell (bounded Brent on log10 zeta for
     one-gain laws). best_passive: one opening per axle, bounded Brent on that axle''s
-    training roads. objective in %, terms: mean return terms per episode. best_law:
-    the law with the highest training objective.'
-  suite_version: '2'
+    training roads. objective in %, terms: mean return terms per episode; validation_objective:
+    the tuned law on hps_gym.analysis.suite.validation_scenarios() (48 episodes).
+    best_law: the law with the highest validation objective.'
+  suite_version: '3'
 gains:
   add:
-    on_action: -0.2833
-    off_action: 0.5842
+    on_action: -0.3887
+    off_action: 0.583
   best_passive:
-    front_action: 0.4478
-    rear_action: 0.5214
+    front_action: 0.4444
+    rear_action: 0.5234
   groundhook:
-    zeta: 0.0339
+    zeta: 0.0613
   hybrid:
-    zeta: 0.397
-    alpha: 0.8912
+    zeta: 0.4477
+    alpha: 0.8668
   mixed_sh_add:
-    crossover_hz: 1.5078
-    on_action: -0.2361
-    off_action: 0.741
+    crossover_hz: 1.4622
+    on_action: -0.2294
+    off_action: 0.7443
   skyhook_continuous:
-    zeta: 0.6526
+    zeta: 1.2186
   skyhook_on_off:
-    on_action: 0.2244
-    off_action: 0.7881
+    on_action: 0.2361
+    off_action: 0.7913

@@ -6,62 +6,68 @@ version: 1
 meta:
   laws:
     skyhook_on_off:
-      objective: 12.9761
+      objective: 13.5537
+      validation_objective: 18.2428
       terms:
-        return_comfort: -792.564
-        return_travel: -153.3137
-        return_tire_load: -527.7014
-        return_chatter: -2.4915
-      evaluations: 104
+        return_comfort: -792.1745
+        return_travel: -180.9976
+        return_tire_load: -519.3004
+        return_chatter: -1.4176
+      evaluations: 65
     skyhook_continuous:
-      objective: 25.3692
+      objective: 26.1099
+      validation_objective: 35.1281
       terms:
-        return_comfort: -553.2044
-        return_travel: -68.9974
-        return_tire_load: -576.0862
-        return_chatter: -7.1336
-      evaluations: 14
+        return_comfort: -542.5088
+        return_travel: -68.9183
+        return_tire_load: -575.8598
+        return_chatter: -7.1441
+      evaluations: 13
     groundhook:
-      objective: -34.4266
+      objective: -34.9449
+      validation_objective: -37.7852
       terms:
-        return_comfort: -1210.7555
-        return_travel: -303.8858
-        return_tire_load: -663.0884
-        return_chatter: -6.4326
-      evaluations: 17
+        return_comfort: -1199.8878
+        return_travel: -308.8422
+        return_tire_load: -670.4321
+        return_chatter: -6.3621
+      evaluations: 13
     hybrid:
-      objective: 33.1855
+      objective: 34.4997
+      validation_objective: 44.4469
       terms:
-        return_comfort: -502.7899
-        return_travel: -66.3084
-        return_tire_load: -515.2262
-        return_chatter: -3.5919
+        return_comfort: -489.026
+        return_travel: -65.7029
+        return_tire_load: -510.3016
+        return_chatter: -3.3904
       evaluations: 105
     add:
-      objective: 19.3369
+      objective: 20.6862
+      validation_objective: 31.0876
       terms:
-        return_comfort: -738.8421
+        return_comfort: -718.8454
         return_travel: -181.7374
         return_tire_load: -470.2842
         return_chatter: -9.8219
-      evaluations: 83
+      evaluations: 40
     mixed_sh_add:
-      objective: 27.7733
+      objective: 29.7668
+      validation_objective: 36.8787
       terms:
-        return_comfort: -615.6777
-        return_travel: -113.9931
-        return_tire_load: -480.6725
-        return_chatter: -6.4407
+        return_comfort: -584.9017
+        return_travel: -99.451
+        return_tire_load: -481.5905
+        return_chatter: -8.325
       evaluations: 144
   best_fixed_opening:
     front:
-      diameter_mm: 8.524
-      objective: 4.5914
+      diameter_mm: 8.533
+      objective: 4.5912
       evaluations: 10
     rear:
-      diameter_mm: 9.374
-      objective: 11.7021
-      evaluations: 12
+      diameter_mm: 9.424
+      objective: 11.7642
+      evaluations: 13
   best_law: hybrid
   plant: field
   procedure: 'scripts/tune_classical.py: every controller maximises the benchmark
@@ -70,27 +76,28 @@ meta:
     (56 episodes; never the evaluation suite or the held-out family). Laws: one gain
     set for every axle and load, a grid then Powell (bounded Brent on log10 zeta for
     one-gain laws). best_passive: one opening per axle, bounded Brent on that axle''s
-    training roads. objective in %, terms: mean return terms per episode. best_law:
-    the law with the highest training objective.'
-  suite_version: '2'
+    training roads. objective in %, terms: mean return terms per episode; validation_objective:
+    the tuned law on hps_gym.analysis.suite.validation_scenarios() (48 episodes).
+    best_law: the law with the highest validation objective.'
+  suite_version: '3'
 gains:
   add:
     on_action: -1.0
     off_action: 0.5
   best_passive:
-    front_action: 0.1846
-    rear_action: 0.3217
+    front_action: 0.1862
+    rear_action: 0.3294
   groundhook:
-    zeta: 0.3478
+    zeta: 0.3121
   hybrid:
-    zeta: 0.5867
-    alpha: 0.9376
+    zeta: 0.5918
+    alpha: 0.9259
   mixed_sh_add:
-    crossover_hz: 1.4697
-    on_action: -0.4939
-    off_action: 0.7942
+    crossover_hz: 1.3863
+    on_action: -0.6273
+    off_action: 0.8116
   skyhook_continuous:
-    zeta: 0.7037
+    zeta: 0.7092
   skyhook_on_off:
-    on_action: 0.0
-    off_action: 1.0
+    on_action: 0.0736
+    off_action: 0.8341
