@@ -1,12 +1,14 @@
 """The semi-active ceiling and the MPC rows on a subset of scenarios (needs the optimal extra).
 
-For every scenario (a road family's representative road, an axle, a load, a plant;
-short episodes from rest, the whole episode counted) this computes the exact-env
-return of: the passive strut, the best fixed opening (a 1-D scan on that
+For every scenario (a road of one of the three evaluation families, an axle, a load,
+a plant; short episodes from rest, the whole episode counted) this computes the
+exact-env return of: the passive strut, the best fixed opening (a 1-D scan on that
 episode), each classical law (tuned gains), full-state MPC with and without road
 preview, and the ceiling (:func:`hps_gym.optimal.optimal_schedule`, started from
-passive, the best fixed opening and the best law's commands; if a controller
-still beats it, it is re-optimised from that controller's commands too).
+passive, the best fixed opening and the commands of the law that does best on that
+episode; if a controller still beats it, it is re-optimised from that controller's
+commands too). Three roads per family (:data:`ROADS`): the first of each family on
+every axle and load, the other two on the front-full and rear-empty cases.
 
 It writes the data into the package (:data:`DATA_OUT`, read by
 ``hps-gym evaluate`` through :mod:`hps_gym.analysis.ceiling`): ``ceiling.csv`` (one
@@ -31,10 +33,11 @@ is re-run).
 Usage::
 
     NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 .venv/bin/python scripts/optimal_ceiling.py \\
-        --out docs/optimal            # front full and rear empty (12 scenarios)
-    ... --all --out docs/optimal      # every family x axle x load x plant (24 scenarios)
-    ... --scenarios paper-sine-rear-full,field-iso-front-empty --out /tmp/x --data-out /tmp/x
-    ... --scenarios paper-bump-rear-empty --duration 1 --horizon-study 10,20,30
+        --out docs/optimal            # front full and rear empty of every road (36 scenarios)
+    ... --all --out docs/optimal      # and the first road of each family on every case (48)
+    ... --scenarios paper-sine-2hz-rear-full,field-iso-d12-front-empty --out /tmp/x \\
+        --data-out /tmp/x
+    ... --scenarios paper-bump-5ms-rear-empty --duration 1 --horizon-study 10,20,30
     ... --provenance docs/optimal/ceiling.md   # rewrite ceiling_meta.json from that header
     ... --add-agents --agents td3-long,td3     # agent rows into the committed results
 """
@@ -64,28 +67,51 @@ DATA_OUT = ROOT / "hps_gym" / "data" / "optimal"
 """Where the CSVs and their provenance go: package data of the library."""
 CSV_NAME, SCHEDULES_NAME, META_NAME = "ceiling.csv", "ceiling_schedules.csv", "ceiling_meta.json"
 
-FAMILY_ROADS: dict[str, dict[str, Any]] = {
-    "sine": {"type": "sine", "frequency": 2.0, "amplitude": 0.05},
-    "bump": {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": 5.0,
-             "start_time": 0.5},
-    "iso": {"type": "iso8608", "class": "D", "speed": 12.0, "seed": 8608006},
+def _bump(speed: float) -> dict[str, Any]:
+    return {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": speed,
+            "start_time": 0.5}
+
+
+def _sine(frequency: float) -> dict[str, Any]:
+    return {"type": "sine", "frequency": frequency, "amplitude": 0.05}
+
+
+def _iso(cls: str, speed: float, seed: int) -> dict[str, Any]:
+    return {"type": "iso8608", "class": cls, "speed": speed, "seed": seed}
+
+
+ROADS: dict[str, tuple[str, dict[str, Any]]] = {
+    "sine-2hz": ("sine", _sine(2.0)),
+    "bump-5ms": ("bump", _bump(5.0)),
+    "iso-d12": ("iso", _iso("D", 12.0, 8608006)),
+    "sine-1hz": ("sine", _sine(1.0)),
+    "sine-4hz": ("sine", _sine(4.0)),
+    "bump-2ms": ("bump", _bump(2.0)),
+    "bump-10ms": ("bump", _bump(10.0)),
+    "iso-c8": ("iso", _iso("C", 8.0, 8608010)),
+    "iso-e8": ("iso", _iso("E", 8.0, 8608010)),
 }
-"""One road per family: the paper's 2 Hz, 5 cm sine; the paper's 0.065 m half-sine bump at
-5 m/s, reached at 0.5 s; ISO 8608 class D at 12 m/s (a suite-range seed whose profile
-starts 2 mm from the rest level, so the episode is not dominated by a start-up step)."""
+"""Road name -> (family, road): three roads of each evaluation family, of the suite's shapes
+(the paper's 5 cm sine at 1, 2 and 4 Hz; the paper's 0.065 m half-sine bump at 2, 5 and
+10 m/s, reached at 0.5 s; ISO 8608 classes C, D and E at the suite's speeds). The ISO
+seeds are outside the evaluation suite's, chosen so that the profile starts within 3 mm
+of the rest level (the episode is not dominated by a start-up step)."""
+FIRST_ROADS = ("sine-2hz", "bump-5ms", "iso-d12")
+"""The first road of each family: solved on every axle and load with ``--all``."""
 PLANTS = ("paper", "field")
 AXLE_LOADS_ALL = (("front", "full"), ("front", "empty"), ("rear", "full"), ("rear", "empty"))
 AXLE_LOADS_SUBSET = (("front", "full"), ("rear", "empty"))
-FIGURE_SCENARIO = "field-bump-front-full"
+FAMILIES = ("sine", "bump", "iso")
+FIGURE_SCENARIO = "field-bump-5ms-front-full"
 AGENT_PREFIX = "agent:"
 """Controller name of a shipped agent: ``agent:NAME`` (as ``hps-gym evaluate`` names it)."""
 FIXED_OPENINGS = ("passive", "best_passive")
 """Classical controllers that hold one opening (the best law is chosen among the others)."""
-COLUMNS = ("scenario", "plant", "family", "axle", "load", "duration", "controller",
-           "episode_return", "fraction_of_ceiling", "headroom_closed", "solve_time_s",
-           "real_time_factor", "iterations", "note")
+COLUMNS = ("scenario", "plant", "family", "road", "axle", "load", "duration", "controller",
+           "episode_return", "fraction_of_ceiling", "headroom_closed", "headroom_pct_passive",
+           "solve_time_s", "real_time_factor", "iterations", "note")
 NUMERIC = ("duration", "episode_return", "fraction_of_ceiling", "headroom_closed",
-           "solve_time_s", "real_time_factor", "iterations")
+           "headroom_pct_passive", "solve_time_s", "real_time_factor", "iterations")
 """Columns of ``ceiling.csv`` that hold numbers (empty when not applicable)."""
 
 
@@ -94,14 +120,18 @@ class Case:
     """One scenario of the run."""
 
     plant: str
-    family: str
+    road_name: str
     axle: str
     load: str
     duration: float
 
     @property
+    def family(self) -> str:
+        return ROADS[self.road_name][0]
+
+    @property
     def name(self) -> str:
-        return f"{self.plant}-{self.family}-{self.axle}-{self.load}"
+        return f"{self.plant}-{self.road_name}-{self.axle}-{self.load}"
 
     @property
     def env_kwargs(self) -> dict[str, Any]:
@@ -110,14 +140,17 @@ class Case:
 
     @property
     def road(self) -> dict[str, Any]:
-        return dict(FAMILY_ROADS[self.family])
+        return dict(ROADS[self.road_name][1])
 
 
 def cases(full: bool, duration: float, only: Sequence[str] = ()) -> list[Case]:
-    """The scenarios: every family x plant x (axle, load) of the subset or of all four;
-    ``only`` picks scenarios by name from all four (axle, load) pairs, ``full`` or not."""
-    pairs = AXLE_LOADS_ALL if full or only else AXLE_LOADS_SUBSET
-    out = [Case(p, f, a, lo, duration) for p in PLANTS for f in FAMILY_ROADS for a, lo in pairs]
+    """The scenarios: per plant and road, the front-full and rear-empty cases, and with
+    ``full`` (or for ``only``) every axle and load of the first road of each family;
+    ``only`` picks scenarios by name among all of them."""
+    def pairs(road: str) -> tuple[tuple[str, str], ...]:
+        return AXLE_LOADS_ALL if (full or only) and road in FIRST_ROADS else AXLE_LOADS_SUBSET
+
+    out = [Case(p, r, a, lo, duration) for p in PLANTS for r in ROADS for a, lo in pairs(r)]
     if only:
         unknown = sorted(set(only) - {c.name for c in out})
         if unknown:
@@ -126,10 +159,25 @@ def cases(full: bool, duration: float, only: Sequence[str] = ()) -> list[Case]:
     return out
 
 
+def yardstick_columns(ret: float, j_p: float, j_b: float, j_c: float) -> dict[str, float]:
+    """``fraction_of_ceiling``, ``headroom_closed`` (NaN where the headroom is below
+    ``hps_gym.analysis.ceiling.MIN_HEADROOM_PCT`` % of passive's cost) and
+    ``headroom_pct_passive`` of a return on one scenario."""
+    from hps_gym.analysis.ceiling import yardsticks
+
+    y = yardsticks({"x": ret, "passive": j_p, "best_constant": j_b, "ceiling": j_c}, "x")
+    return {"fraction_of_ceiling": y.fraction_of_ceiling, "headroom_closed": y.headroom_closed,
+            "headroom_pct_passive": y.headroom_pct_passive}
+
+
+BEST_START = "best classical law on this episode (a start of the ceiling)"
+"""Note of the law whose commands start the ceiling's optimisation."""
+
+
 def _row(case: Case, controller: str, ret: float, **extra: Any) -> dict[str, Any]:
     row = {k: "" for k in COLUMNS}
-    row.update(scenario=case.name, plant=case.plant, family=case.family, axle=case.axle,
-               load=case.load, duration=case.duration, controller=controller,
+    row.update(scenario=case.name, plant=case.plant, family=case.family, road=case.road_name,
+               axle=case.axle, load=case.load, duration=case.duration, controller=controller,
                episode_return=ret)
     row.update(extra)
     return row
@@ -184,16 +232,13 @@ def run_agent(case: Case, policy: Any, passive_return: float | None = None) -> A
 def agent_row(case: Case, name: str, policy: Any, ro: Any, j_p: float, j_b: float,
               j_c: float) -> dict[str, Any]:
     """The ``agent:NAME`` row of one scenario, with its yardsticks."""
-    from hps_gym.optimal import fraction_of_ceiling, headroom_closed
-
     kw = {k: v for k, v in agent_kwargs(case, policy).items()
           if k not in ("plant", "axle", "load", "duration")}
     note = f"shipped agent; env keywords {kw}" if kw else "shipped agent; default sensors"
     if ro.episode_return > j_c:
         note += "; above the ceiling (re-solve with --agents to re-optimise from it)"
     return _row(case, AGENT_PREFIX + name, ro.episode_return,
-                fraction_of_ceiling=fraction_of_ceiling(ro.episode_return, j_p, j_c),
-                headroom_closed=headroom_closed(ro.episode_return, j_b, j_c), note=note)
+                **yardstick_columns(ro.episode_return, j_p, j_b, j_c), note=note)
 
 
 def run_case(case: Case, horizon: int, mpc: bool, agents: dict[str, Any] | None = None
@@ -203,7 +248,7 @@ def run_case(case: Case, horizon: int, mpc: bool, agents: dict[str, Any] | None 
     ``agents`` (name -> policy) are rolled too (rows ``agent:NAME``); a controller or
     agent that beats the first ceiling becomes a start of a second solve."""
     from hps_gym.controllers import CLASSICAL
-    from hps_gym.optimal import fraction_of_ceiling, headroom_closed, optimal_schedule
+    from hps_gym.optimal import optimal_schedule
     from hps_gym.optimal.ceiling import controller_start
     from hps_gym.optimal.scenario import make_scenario
 
@@ -236,13 +281,12 @@ def run_case(case: Case, horizon: int, mpc: bool, agents: dict[str, Any] | None 
     rows = []
 
     def add(name: str, ret: float, **extra: Any) -> None:
-        rows.append(_row(case, name, ret, fraction_of_ceiling=fraction_of_ceiling(ret, j_p, j_c),
-                         headroom_closed=headroom_closed(ret, j_b, j_c), **extra))
+        rows.append(_row(case, name, ret, **yardstick_columns(ret, j_p, j_b, j_c), **extra))
 
     add("passive", j_p)
     add("best_constant", j_b, note=f"action {float(np.float32(res.best_constant_action))!r}")
     for key, ro in laws.items():
-        note = "best classical law" if key == best_law else ""
+        note = BEST_START if key == best_law else ""
         if key == "best_passive":
             note = "fixed opening tuned on the training roads"
         add(key, ro.episode_return, note=note)
@@ -322,21 +366,30 @@ def agent_controllers(rows: Sequence[dict[str, Any]]) -> list[str]:
                               if str(r["controller"]).startswith(AGENT_PREFIX)))
 
 
+def validation_best_law(plant: str) -> str:
+    """The plant's best law on the validation roads (its gains file): the "best law"
+    column, never chosen on these episodes."""
+    from hps_gym.analysis.evaluate import best_law
+
+    return best_law(plant)
+
+
 def family_means(rows: Sequence[dict[str, Any]], controllers: Sequence[str]
                  ) -> list[tuple[str, str, int, dict[str, float]]]:
     """Per (plant, family): the number of scenarios and each controller's mean return (NaN
     unless it is in every scenario of the family; ``best_law`` is each scenario's best
     classical law)."""
     keys = sorted({(r["plant"], r["family"]) for r in rows},
-                  key=lambda k: (PLANTS.index(k[0]), list(FAMILY_ROADS).index(k[1])))
+                  key=lambda k: (PLANTS.index(k[0]), FAMILIES.index(k[1])))
     out = []
     for plant, fam in keys:
         sub = [r for r in rows if r["plant"] == plant and r["family"] == fam]
         names = {r["scenario"] for r in sub}
 
-        def mean(ctrl: str, sub=sub, names=names) -> float:
+        def mean(ctrl: str, sub=sub, names=names, plant=plant) -> float:
             if ctrl == "best_law":
-                vals = [r["episode_return"] for r in sub if r["note"] == "best classical law"]
+                law = validation_best_law(plant)
+                vals = [r["episode_return"] for r in sub if r["controller"] == law]
             else:
                 vals = [r["episode_return"] for r in sub if r["controller"] == ctrl]
             return float(np.mean(vals)) if len(vals) == len(names) else math.nan
@@ -345,29 +398,56 @@ def family_means(rows: Sequence[dict[str, Any]], controllers: Sequence[str]
     return out
 
 
+def _cell(v: float) -> str:
+    return f"{v:.2f}" if math.isfinite(v) else "n/a"
+
+
 def summary_table(rows: list[dict[str, Any]]) -> list[str]:
-    """Per plant and family: the mean returns, then the yardsticks of the best fixed
-    opening, the best law, MPC and the agents, from the mean returns over the scenarios."""
-    from hps_gym.optimal import fraction_of_ceiling, headroom_closed
+    """Per ceiling set (plant and family): the mean returns, then the yardsticks of the best
+    fixed opening, the best law (on validation), MPC and the agents from those means; then
+    the same per road and case, with the headroom in % of the passive strut's cost.
+    ``headroom_closed`` is n/a where that headroom is below
+    ``hps_gym.analysis.ceiling.MIN_HEADROOM_PCT`` %."""
+    from hps_gym.analysis.ceiling import MIN_HEADROOM_PCT
 
     cols = list(TABLE_COLUMNS) + [(a, a.replace(AGENT_PREFIX, "agent ", 1))
                                   for a in agent_controllers(rows)]
     keys = [c for c, _ in cols]
     labels = " | ".join(label for _, label in cols)
     means = family_means(rows, ["passive", *keys, "ceiling"])
-    lines = ["Mean episode returns:", "",
-             f"| plant | family | scenarios | passive | {labels} | ceiling |",
-             "|" + "---|" * (len(cols) + 5)]
+    lines = ["Mean episode returns per ceiling set (a plant's scenarios of one family):", "",
+             f"| plant | set | scenarios | roads | passive | {labels} | ceiling |",
+             "|" + "---|" * (len(cols) + 6)]
     for plant, fam, n, j in means:
-        lines.append(f"| {plant} | {fam} | {n} | " + " | ".join(
+        roads = sorted({r["road"] for r in rows if r["plant"] == plant and r["family"] == fam})
+        lines.append(f"| {plant} | ceiling:{fam} | {n} | {', '.join(roads)} | " + " | ".join(
             f"{j[c]:.2f}" for c in ("passive", *keys, "ceiling")) + " |")
-    for title, fn, ref in (("fraction_of_ceiling", fraction_of_ceiling, "passive"),
-                           ("headroom_closed", headroom_closed, "best_constant")):
-        lines += ["", f"`{title}`:", "", f"| plant | family | {labels} |",
-                  "|" + "---|" * (len(cols) + 2)]
-        for plant, fam, _, j in means:
-            lines.append(f"| {plant} | {fam} | " + " | ".join(
-                f"{fn(j[c], j[ref], j['ceiling']):.2f}" for c in keys) + " |")
+    lines += ["", "Yardsticks per ceiling set (fraction of ceiling / headroom closed; the "
+              "headroom in % of the passive strut's cost; headroom closed n/a below "
+              f"{MIN_HEADROOM_PCT:g} %):", "",
+              f"| plant | set | headroom [%] | {labels} |", "|" + "---|" * (len(cols) + 3)]
+    for plant, fam, _, j in means:
+        y = {c: yardstick_columns(j[c], j["passive"], j["best_constant"], j["ceiling"])
+             for c in keys}
+        pct = y[keys[0]]["headroom_pct_passive"]
+        lines.append(f"| {plant} | ceiling:{fam} | {pct:.1f} | " + " | ".join(
+            f"{_cell(y[c]['fraction_of_ceiling'])} / {_cell(y[c]['headroom_closed'])}"
+            for c in keys) + " |")
+    lines += ["", "Per road and case (same cells; `best law` is the plant's best law on the "
+              "validation roads):", "",
+              f"| scenario | road | case | headroom [%] | {labels} |",
+              "|" + "---|" * (len(cols) + 4)]
+    for name in dict.fromkeys(r["scenario"] for r in rows):
+        sub = {r["controller"]: r for r in rows if r["scenario"] == name}
+        c0 = sub["ceiling"]
+        law = validation_best_law(c0["plant"])
+        cells = []
+        for c in keys:
+            r = sub.get(law if c == "best_law" else c)
+            cells.append("-" if r is None else
+                         f"{_cell(r['fraction_of_ceiling'])} / {_cell(r['headroom_closed'])}")
+        lines.append(f"| {name} | {c0['road']} | {c0['axle']} {c0['load']} | "
+                     f"{c0['headroom_pct_passive']:.1f} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -418,13 +498,16 @@ def write_markdown(path: Path, rows: list[dict[str, Any]], prov: dict[str, Any],
         "achievable schedule, not a proven global bound. The fractions are "
         "(J - J_passive) / (J_ceiling - J_passive) (`fraction_of_ceiling`) and "
         "(J - J_best_fixed) / (J_ceiling - J_best_fixed) (`headroom_closed`), computed "
-        "from the mean returns over the scenarios of each row. The best fixed opening is "
-        "the best constant action on that episode (a 1-D scan), the best law the best of "
-        "the classical laws (tuned gains) on that episode; both are therefore optimistic "
-        "for them. MPC is full-state (it reads the plant's exact state) with a horizon of "
-        f"{horizon} control steps ({horizon * 0.01:.2f} s at dt = 0.01 s); with preview it "
-        "knows the road over the horizon, without it the road is held at its current "
-        "height.",
+        "from the mean returns over the scenarios of each row; the headroom is "
+        "100 (J_ceiling - J_best_fixed) / |J_passive|, in % of the passive strut's cost. "
+        "The best fixed opening is the best constant action on that episode (a 1-D scan; "
+        "optimistic for it); the best law is the plant's best law on the validation roads "
+        "(the same for every scenario). MPC is full-state (it reads the plant's exact state) "
+        f"with a horizon of {horizon} control steps ({horizon * 0.01:.2f} s at dt = 0.01 s); "
+        "with preview it knows the road over the horizon, without it the road is held at "
+        "its current height; both read the episode's reward scales 1/a_ref and 1/F_ref "
+        "(from a passive run over the whole episode) and scale their NLP by a full passive "
+        "rollout, information a truck does not have.",
     ]
     if agent_controllers(rows):
         lines += ["", "An agent (`agent:NAME`, a shipped policy of `agents/pretrained`) "
@@ -544,7 +627,8 @@ def write_figure(path: Path, hist: dict[str, Any], dt: float, title: str,
 
 
 def figure_caption(case: Case, hist: dict[str, Any], best_law: str) -> str:
-    names = ", ".join(f"`{k}`" + (" (best classical law)" if k == best_law else "")
+    names = ", ".join(f"`{k}`" + (" (best classical law on this episode)" if k == best_law
+                                  else "")
                       for k in hist)
     return f"Time histories of `{case.name}` ({case.duration:g} s): {names}."
 
@@ -610,10 +694,10 @@ def case_of(row: dict[str, Any]) -> Case:
     Raises:
         SystemExit: A family or plant this script does not know.
     """
-    if row["family"] not in FAMILY_ROADS or row["plant"] not in PLANTS:
-        raise SystemExit(f"scenario {row['scenario']!r}: family {row['family']!r} / plant "
-                         f"{row['plant']!r}; valid: {list(FAMILY_ROADS)} / {list(PLANTS)}")
-    return Case(row["plant"], row["family"], row["axle"], row["load"], float(row["duration"]))
+    if row.get("road") not in ROADS or row["plant"] not in PLANTS:
+        raise SystemExit(f"scenario {row['scenario']!r}: road {row.get('road')!r} / plant "
+                         f"{row['plant']!r}; valid: {list(ROADS)} / {list(PLANTS)}")
+    return Case(row["plant"], row["road"], row["axle"], row["load"], float(row["duration"]))
 
 
 def _checked(ro: Any, row: dict[str, Any], what: str) -> Any:
@@ -635,7 +719,7 @@ def replay_histories(case: Case, by: dict[str, dict[str, Any]], schedule: np.nda
 
     sc = make_scenario(case.env_kwargs, case.road)
     hist = {"passive": _checked(rollout(sc, np.zeros(sc.n_steps)), by["passive"], "passive")}
-    law = next(k for k, r in by.items() if r["note"] == "best classical law")
+    law = next(k for k, r in by.items() if r["note"] == BEST_START)
     hist[law] = _checked(controller_start(sc, law), by[law], law)
     if horizon is not None and "mpc_preview" in by:
         try:

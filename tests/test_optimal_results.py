@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hps_gym.analysis.ceiling import DATA
+from hps_gym.analysis.ceiling import DATA, MIN_HEADROOM_PCT
 from hps_gym.envs.config import EnvConfig
 from hps_gym.optimal import fraction_of_ceiling, headroom_closed
 from hps_gym.optimal.scenario import make_scenario, replay_return, rollout
@@ -54,8 +54,7 @@ def _schedules() -> dict[str, np.ndarray]:
 def _case(name: str) -> optimal_ceiling.Case:
     rows = _rows()[name]
     r = rows["ceiling"]
-    return optimal_ceiling.Case(r["plant"], r["family"], r["axle"], r["load"],
-                                float(r["duration"]))
+    return optimal_ceiling.case_of(r)
 
 
 def test_every_scenario_has_the_ceiling_above_every_controller():
@@ -63,6 +62,10 @@ def test_every_scenario_has_the_ceiling_above_every_controller():
     assert len(rows) >= 8
     families = {(r["ceiling"]["plant"], r["ceiling"]["family"]) for r in rows.values()}
     assert families == {(p, f) for p in ("paper", "field") for f in ("sine", "bump", "iso")}
+    roads = defaultdict(set)
+    for r in rows.values():
+        roads[(r["ceiling"]["plant"], r["ceiling"]["family"])].add(r["ceiling"]["road"])
+    assert all(len(v) == 3 for v in roads.values()), roads  # a set stands on three roads
     for name, by in rows.items():
         j_c = float(by["ceiling"]["episode_return"])
         for ctrl, r in by.items():
@@ -74,12 +77,16 @@ def test_yardstick_columns_are_the_returns_ratios():
         j_p = float(by["passive"]["episode_return"])
         j_b = float(by["best_constant"]["episode_return"])
         j_c = float(by["ceiling"]["episode_return"])
+        pct = 100 * (j_c - j_b) / abs(j_p)
         for r in by.values():
             j = float(r["episode_return"])
             assert float(r["fraction_of_ceiling"]) == pytest.approx(
                 fraction_of_ceiling(j, j_p, j_c), rel=1e-12, abs=1e-12)
+            assert float(r["headroom_pct_passive"]) == pytest.approx(pct, rel=1e-12)
             hc = headroom_closed(j, j_b, j_c)
-            if not math.isnan(hc):
+            if pct < MIN_HEADROOM_PCT:
+                assert r["headroom_closed"] == ""  # withheld: the headroom is too small
+            elif not math.isnan(hc):
                 assert float(r["headroom_closed"]) == pytest.approx(hc, rel=1e-12, abs=1e-12)
 
 
@@ -137,7 +144,7 @@ def test_committed_fixed_opening_and_law_match_a_fresh_run():
     a = float(by["best_constant"]["note"].split()[-1])
     assert rollout(sc, np.full(sc.n_steps, a)).episode_return == pytest.approx(
         float(by["best_constant"]["episode_return"]), **ACROSS_MACHINES)
-    law = next(k for k, r in by.items() if r["note"] == "best classical law")
+    law = next(k for k, r in by.items() if r["note"] == optimal_ceiling.BEST_START)
     assert controller_start(sc, law).episode_return == pytest.approx(
         float(by[law]["episode_return"]), **ACROSS_MACHINES)
 
@@ -204,7 +211,8 @@ def test_add_agents_adds_scored_rows_without_touching_the_others(tmp_path):
         j_p, j_b, j_c = (float(by_old[name][c]["episode_return"])
                          for c in ("passive", "best_constant", "ceiling"))
         assert float(r["fraction_of_ceiling"]) == fraction_of_ceiling(j, j_p, j_c)
-        assert float(r["headroom_closed"]) == headroom_closed(j, j_b, j_c)
+        if float(r["headroom_pct_passive"]) >= MIN_HEADROOM_PCT:
+            assert float(r["headroom_closed"]) == headroom_closed(j, j_b, j_c)
     name = sorted(agent_rows)[0]
     assert float(agent_rows[name]["episode_return"]) == pytest.approx(
         _agent_return(_case(name), load_pretrained("td3-long")), abs=1e-9)
@@ -224,26 +232,27 @@ def test_add_agents_adds_scored_rows_without_touching_the_others(tmp_path):
     assert "agent td3-long" in md and (out / "ceiling_time_histories.png").stat().st_size > 0
 
     parsed = analysis_ceiling.parse((data / optimal_ceiling.CSV_NAME).read_text(), meta)
-    table = [{"controller": key, "plant": p, "family": f} for p, f in parsed.returns]
-    analysis_ceiling.add_yardsticks(table, parsed)
-    for row in table:
-        sub = [r for r in agent_rows.values()
-               if (r["plant"], r["family"]) == (row["plant"], row["family"])]
+    for (plant, fam) in parsed.sets():
+        y = parsed.yardsticks(key, plant, fam)
+        sub = [r for r in agent_rows.values() if (r["plant"], r["family"]) == (plant, fam)]
         means = {c: np.mean([float(by_old[r["scenario"]][c]["episode_return"]) for r in sub])
                  for c in ("passive", "best_constant", "ceiling")}
         j = np.mean([float(r["episode_return"]) for r in sub])
-        assert row["headroom_closed"] == pytest.approx(
-            headroom_closed(j, means["best_constant"], means["ceiling"]), rel=1e-12)
-        assert row["fraction_of_ceiling"] == pytest.approx(
+        assert y.fraction_of_ceiling == pytest.approx(
             fraction_of_ceiling(j, means["passive"], means["ceiling"]), rel=1e-12)
+        if not y.small_headroom:
+            assert y.headroom_closed == pytest.approx(
+                headroom_closed(j, means["best_constant"], means["ceiling"]), rel=1e-12)
 
 
 def test_named_scenarios_come_from_every_axle_and_load():
     subset = {c.name for c in optimal_ceiling.cases(False, 2.0)}
     full = {c.name for c in optimal_ceiling.cases(True, 2.0)}
-    assert len(subset) == 12 and len(full) == 24 and subset < full
-    picked = optimal_ceiling.cases(False, 1.0, ["paper-sine-rear-full", "field-iso-front-full"])
+    assert len(subset) == 36 and len(full) == 48 and subset < full
+    assert {c.family for c in optimal_ceiling.cases(True, 2.0)} == {"sine", "bump", "iso"}
+    picked = optimal_ceiling.cases(False, 1.0, ["paper-sine-2hz-rear-full",
+                                                "field-iso-c8-front-full"])
     assert [(c.name, c.duration) for c in picked] == [
-        ("paper-sine-rear-full", 1.0), ("field-iso-front-full", 1.0)]
-    with pytest.raises(SystemExit, match="paper-sine-rear-half.*valid"):
-        optimal_ceiling.cases(False, 2.0, ["paper-sine-rear-half"])
+        ("paper-sine-2hz-rear-full", 1.0), ("field-iso-c8-front-full", 1.0)]
+    with pytest.raises(SystemExit, match="paper-sine-2hz-rear-half.*valid"):
+        optimal_ceiling.cases(False, 2.0, ["paper-sine-2hz-rear-half"])
