@@ -18,6 +18,8 @@ The run folder holds::
     export/           compact numpy policy of the best model (agents.load_pretrained(path))
     curves.csv/.png   validation return and comfort ratio vs steps and wall time
     summary.yml       wall time, steps/s, final and best validation figures
+                      (with curves.csv, config.yml, command.txt, seed.txt and versions.yml
+                      the run's records: --records DIR copies them to a committed folder)
     sb3/              SB3's own log (progress.csv; TensorBoard events when installed)
 
 Every file is written atomically (temporary file, fsync, rename); Ctrl-C or
@@ -67,6 +69,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="continue a run from its last checkpoint")
     p.add_argument("--export", type=Path, default=None, metavar="DIR",
                    help="also copy the exported best policy to DIR (e.g. agents/pretrained/ppo)")
+    p.add_argument("--records", type=Path, default=None, metavar="DIR",
+                   help="also copy the run's small records (config, command, validation "
+                        "history, summary; agents.records.RECORD_FILES) to DIR, a folder to "
+                        "commit (e.g. docs/agents/v3/runs/NAME)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--report", type=Path, nargs="+", default=None, metavar="RUN_DIR",
                    help="no training: write learning curves and tables of these runs to "
@@ -408,6 +414,10 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     if args.export is not None:
         _copy_export(run_dir / "export", args.export)
+    if args.records is not None:
+        from .records import copy_records
+
+        copy_records(run_dir, args.records)
     print(f"run folder: {run_dir}  ({summary['num_timesteps']} steps, "
           f"{summary['wall_time_s']:.0f} s; best validation Wk ratio "
           f"{summary['best'].get('val_wk_ratio', float('nan')):.3f})")

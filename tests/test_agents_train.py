@@ -23,6 +23,16 @@ ALGO_SETS = {
 }
 
 
+def resolved_reward(run: Path) -> dict:
+    """The reward a run trained for: its config's env_kwargs.reward over the defaults."""
+    import dataclasses
+
+    from hps_gym.rewards import RewardConfig
+
+    cfg = yaml.safe_load((run / "config.yml").read_text())["HPSQuarterCar-v0"]
+    return dataclasses.asdict(RewardConfig.coerce((cfg.get("env_kwargs") or {}).get("reward")))
+
+
 def _run(args: list[str], timeout: float = 120) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, str(ROOT / "scripts" / "train.py"), *args],
                           capture_output=True, text=True, cwd=ROOT, timeout=timeout)
@@ -32,10 +42,19 @@ def _run(args: list[str], timeout: float = 120) -> subprocess.CompletedProcess:
 def test_tiny_training_through_the_script(tmp_path, algo):
     out = tmp_path / "run"
     res = _run(["--config", f"configs/{algo}.yml", "--seed", "3", "--total-timesteps", "300",
-                "--out", str(out), "--export", str(tmp_path / "shipped"), *TINY,
-                *ALGO_SETS[algo]])
+                "--out", str(out), "--export", str(tmp_path / "shipped"),
+                "--records", str(tmp_path / "records"), *TINY, *ALGO_SETS[algo]])
     assert res.returncode == 0, res.stderr[-3000:]
     assert (tmp_path / "shipped" / "policy.npz").exists()
+    from agents.records import RECORD_FILES
+
+    records = sorted(p.name for p in (tmp_path / "records").iterdir())
+    assert records == sorted(RECORD_FILES)  # the small files only: no model, no checkpoint
+    for name in RECORD_FILES:
+        assert (tmp_path / "records" / name).read_bytes() == (out / name).read_bytes()
+    shipped = yaml.safe_load((tmp_path / "shipped" / "agent.yml").read_text())
+    assert shipped["trained_reward"]["comfort_rate_hz"] == 1000.0  # the full reward recorded
+    assert shipped["trained_reward"]["tire_load"] == resolved_reward(out)["tire_load"]
     from agents.pretrained import load
 
     assert load(tmp_path / "shipped").name == "shipped"
