@@ -159,54 +159,50 @@ def table(curves: Sequence[dict[str, Any]], bar: dict[str, Any]) -> str:
 
 
 FAMILIES = ("sine", "bump", "iso", "heldout", "all")
-LAW_KEYS = ("skyhook_on_off", "skyhook_continuous", "groundhook", "hybrid", "add",
-            "mixed_sh_add")
-"""The classical laws that an agent must beat (their tuned gains, load-scheduled or not)."""
 
 
 def _num(value: str) -> float:
     return float(value) if value not in ("", None) else math.nan
 
 
-def agent_table(summary_csv: Path) -> str:
-    """Markdown: each agent's objective [95 % CI] per plant and family, against the best
-    classical law of that row (``apart`` when the intervals do not overlap), with its
-    frontier gain and headroom closed."""
-    with open(summary_csv, newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    by = {(r["controller"], r["plant"], r["family"]): r for r in rows}
-    agents = list(dict.fromkeys(r["controller"] for r in rows
-                                if r["controller"].startswith("agent:")))
-    lines = ["| plant | family | best law: objective [95 % CI] | "
-             + " | ".join(f"`{a[6:]}`" for a in agents) + " |",
-             "|---|---|---|" + "---|" * len(agents)]
+def _read(path: Path) -> list[dict[str, str]]:
+    with open(path, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def agent_table(report_dir: Path) -> str:
+    """Markdown: each agent against its plant's best law on the validation roads, per
+    plant and family: the agent's objective [95 % CI] and the paired difference to the
+    law [95 % CI] with its verdict (``hps-gym evaluate``'s ``comparisons.csv``; ``all``
+    stratified over the families), with its frontier gain (``summary.csv``)."""
+    summary = {(r["controller"], r["plant"], r["family"]): r
+               for r in _read(report_dir / "summary.csv")}
+    comp = {(r["controller"], r["plant"], r["family"]): r
+            for r in _read(report_dir / "comparisons.csv")}
+    agents = list(dict.fromkeys(c for c, _, _ in summary if c.startswith("agent:")))
+    lines = ["| plant | family | best law (validation): objective [95 % CI] | "
+             + " | ".join(f"`{a[6:]}`: objective; minus the law (paired)" for a in agents)
+             + " |", "|---|---|---|" + "---|" * len(agents)]
     for plant in PLANTS:
         for fam in FAMILIES:
-            laws = [by[(k, plant, fam)] for k in LAW_KEYS if (k, plant, fam) in by]
-            if not laws:
+            law = next((r["versus"] for (c, p, f), r in comp.items()
+                        if p == plant and f == fam and c in agents), None)
+            if law is None or (law, plant, fam) not in summary:
                 continue
-            best = max(laws, key=lambda r: _num(r["objective"]))
-            cells = [f"{best['controller']} {_num(best['objective']):+.1f} "
-                     f"[{_num(best['objective_lo']):+.1f}, {_num(best['objective_hi']):+.1f}]"]
+            lr = summary[(law, plant, fam)]
+            cells = [f"{law} {_num(lr['objective']):+.1f} [{_num(lr['objective_lo']):+.1f}, "
+                     f"{_num(lr['objective_hi']):+.1f}]"]
             for a in agents:
-                r = by.get((a, plant, fam))
-                if r is None:
+                r, d = summary.get((a, plant, fam)), comp.get((a, plant, fam))
+                if r is None or d is None:
                     cells.append("")
                     continue
-                lo, hi = _num(r["objective_lo"]), _num(r["objective_hi"])
-                if lo > _num(best["objective_hi"]):
-                    verdict = "above, apart"
-                elif hi < _num(best["objective_lo"]):
-                    verdict = "below, apart"
-                else:
-                    verdict = "overlap"
-                extra = []
-                if fam != "all" and math.isfinite(_num(r.get("frontier_gain", ""))):
-                    extra.append(f"fg {_num(r['frontier_gain']):+.1f}")
-                if math.isfinite(_num(r.get("headroom_closed", ""))):
-                    extra.append(f"hc {_num(r['headroom_closed']):+.2f}")
-                cells.append(f"{_num(r['objective']):+.1f} [{lo:+.1f}, {hi:+.1f}] {verdict}"
-                             + (f"; {', '.join(extra)}" if extra else ""))
+                fg = _num(r.get("frontier_gain", ""))
+                cells.append(
+                    f"{_num(r['objective']):+.1f}; {_num(d['difference']):+.1f} "
+                    f"[{_num(d['difference_lo']):+.1f}, {_num(d['difference_hi']):+.1f}] "
+                    f"n = {d['n']}, {d['verdict']}"
+                    + (f"; fg {fg:+.1f}" if fam != "all" and math.isfinite(fg) else ""))
             lines.append(f"| {plant} | {fam} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -215,9 +211,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", nargs="*", type=Path, default=[], help="training run folders")
     ap.add_argument("--out", type=Path, default=None, help="output folder")
-    ap.add_argument("--summary", type=Path, default=None,
-                    help="a summary.csv of hps-gym evaluate: print the agents against the "
-                         "best law per plant and family, then exit")
+    ap.add_argument("--summary", type=Path, default=None, metavar="REPORT_DIR",
+                    help="a report folder of hps-gym evaluate (summary.csv, comparisons.csv): "
+                         "print the agents against the best law on validation, paired, per "
+                         "plant and family, then exit")
     ap.add_argument("--laws", type=Path, default=None,
                     help=f"a {BAR_NAME} written before (default: compute and write it)")
     args = ap.parse_args(argv)

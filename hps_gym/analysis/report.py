@@ -521,6 +521,38 @@ def csv_text(rows: Sequence[Row], columns: Sequence[str]) -> str:
 CSV_COLUMNS: tuple[str, ...] = (*SUMMARY_COLUMNS, *cl.COLUMNS, *LATER_COLUMNS,
                                  cl.HEADROOM_COLUMN)
 """Columns of ``summary.csv``, in order."""
+COMPARISON_COLUMNS = ("plant", "family", "controller", "versus", "difference",
+                      "difference_lo", "difference_hi", "n", "verdict")
+"""Columns of ``comparisons.csv``: each controller against its plant's best law (chosen on
+the validation roads), the objective difference paired by scenario and seed [% points]."""
+
+
+def comparisons(rows: Sequence[Row], policies: Mapping[str, Sequence[Any]]
+                ) -> list[dict[str, Any]]:
+    """Every controller of a plant against that plant's best law on the validation roads
+    (``Policy.best``), per family: the paired objective difference with its interval and
+    n (``all``: stratified), and its verdict."""
+    out = []
+    for plant, pols in policies.items():
+        law = next((p.key for p in pols if p.best), None)
+        if law is None:
+            continue
+        prow = [r for r in rows if r["plant"] == plant and r["controller"] != "sweep"]
+        fams = family_cases(prow)
+        have = {c: {r["case"] for r in prow if r["controller"] == c} for c in
+                dict.fromkeys(r["controller"] for r in prow)}
+        for p in pols:
+            if p.key == law or p.key not in have:
+                continue
+            for fam in fams:
+                cs = strata(fams, fam, have[p.key] & have[law])
+                if not cs:
+                    continue
+                d = paired_objective_difference(prow, p.key, law, cs)
+                out.append({"plant": plant, "family": fam, "controller": p.key, "versus": law,
+                            "difference": d.mean, "difference_lo": d.low,
+                            "difference_hi": d.high, "n": d.n, "verdict": verdict(d)})
+    return out
 FRONTIER_COLUMNS = ("plant", "family", "diameter_mm", "inside", "dlc_change", "wk_change",
                     "stops_s", "objective")
 
@@ -528,7 +560,8 @@ FRONTIER_COLUMNS = ("plant", "family", "diameter_mm", "inside", "dlc_change", "w
 def write(out: str | Path, rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
           command: str, wall_time: float, plant_times: Mapping[str, tuple[float, float]],
           quick: bool, plots: bool, fingerprint: str, jobs: int = 1) -> Path:
-    """Write ``evaluation.md``, ``summary.csv``, ``frontier.csv`` and the figures.
+    """Write ``evaluation.md``, ``summary.csv``, ``comparisons.csv``, ``frontier.csv`` and the
+    figures.
 
     ``summary.csv`` (:data:`CSV_COLUMNS`) holds the rows of :func:`summarise` and, after
     them, the rows of the ceiling sets of the committed offline optimum
@@ -543,6 +576,8 @@ def write(out: str | Path, rows: Sequence[Row], policies: Mapping[str, Sequence[
     ceiling = cl.load()
     write_atomic(out / "summary.csv", csv_text([*table, *cl.summary_rows(table, ceiling)],
                                                CSV_COLUMNS))
+    write_atomic(out / "comparisons.csv", csv_text(comparisons(rows, policies),
+                                                   COMPARISON_COLUMNS))
     pts = [{"plant": p, "family": f, "diameter_mm": 1e3 * c["diameter"], "inside": c["inside"],
             "dlc_change": 100 * (c["dlc"] - 1), "wk_change": 100 * (c["wk"] - 1),
             "stops_s": c["stops"], "objective": c["objective"]}
