@@ -97,7 +97,8 @@ def yardsticks(j: Mapping[str, float], controller: str) -> Yardsticks:
     need = (controller, "passive", "best_constant", "ceiling")
     if any(k not in j for k in need):
         return Yardsticks()
-    pct = 100.0 * (j["ceiling"] - j["best_constant"]) / abs(j["passive"])
+    pct = (100.0 * (j["ceiling"] - j["best_constant"]) / abs(j["passive"])
+           if j["passive"] != 0.0 else math.nan)
     hc = headroom_closed(j[controller], j["best_constant"], j["ceiling"])
     return Yardsticks(fraction_of_ceiling(j[controller], j["passive"], j["ceiling"]),
                       hc if pct >= MIN_HEADROOM_PCT else math.nan, pct)
