@@ -823,6 +823,30 @@ def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, vers
 # --------------------------------------------------------------------------- main
 
 
+_SOLVE: dict[str, Any] = {}
+"""The solve a forked worker runs (set by :func:`solve_all` before the fork)."""
+
+
+def _solve_one(case: Case) -> tuple[Case, list[dict[str, Any]], dict, float]:
+    t1 = time.perf_counter()
+    case_rows, data = run_case(case, _SOLVE["horizon"], _SOLVE["mpc"], _SOLVE["agents"])
+    return case, case_rows, data, time.perf_counter() - t1
+
+
+def solve_all(todo: Sequence[Case], horizon: int, mpc: bool, agents: dict[str, Any] | None,
+              jobs: int = 1) -> Any:
+    """:func:`run_case` of every scenario, in order: ``(case, rows, data, wall time [s])``
+    as each one finishes, from ``jobs`` forked worker processes (1: in this process)."""
+    import multiprocessing
+
+    _SOLVE.update(horizon=horizon, mpc=mpc, agents=agents)
+    if jobs <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+        yield from (_solve_one(c) for c in todo)
+        return
+    with multiprocessing.get_context("fork").Pool(jobs) as pool:
+        yield from pool.imap(_solve_one, todo, chunksize=1)
+
+
 def horizon_study(case: Case, horizons: Sequence[int]) -> list[str]:
     """MPC with preview on one scenario at each horizon: return and real-time factor."""
     from hps_gym.optimal.scenario import make_scenario
@@ -863,6 +887,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--add-agents", action="store_true",
                     help="only add (or replace) the --agents rows in the results of "
                          "--data-out and rewrite --out's ceiling.md and figure (no solve)")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="worker processes solving scenarios in parallel (one per core at "
+                         "most; each single-threaded; the results are written in scenario "
+                         "order)")
     ap.add_argument("--horizon-study", default="",
                     help="comma-separated MPC horizons: compare them on the first scenario "
                          "and print a table (no files written)")
@@ -891,15 +919,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     schedules: dict[str, np.ndarray] = {}
     figure_data = None
     t0 = time.perf_counter()
-    for i, case in enumerate(todo):
-        t1 = time.perf_counter()
-        case_rows, data = run_case(case, args.horizon, not args.no_mpc, agents)
+    for i, (case, case_rows, data, wall) in enumerate(
+            solve_all(todo, args.horizon, not args.no_mpc, agents, args.jobs)):
         rows += case_rows
         if case.name == FIGURE_SCENARIO or figure_data is None:
             figure_data = (case, data)
         c = next(r for r in case_rows if r["controller"] == "ceiling")
         print(f"[{i + 1}/{len(todo)}] {case.name}: ceiling {c['episode_return']:.3f} "
-              f"({time.perf_counter() - t1:.0f} s)", flush=True)
+              f"({wall:.0f} s)", flush=True)
         schedules[case.name] = data["schedule"]
         write_csv(args.data_out / CSV_NAME, rows)
         write_schedules(args.data_out / SCHEDULES_NAME, schedules)

@@ -26,9 +26,9 @@ DEFAULT_IPOPT: dict[str, Any] = {
     "ipopt.sb": "yes",
     "print_time": 0,
     "ipopt.max_iter": 400,
-    "ipopt.tol": 1e-6,
-    "ipopt.acceptable_tol": 1e-4,
-    "ipopt.acceptable_iter": 8,
+    "ipopt.tol": 1e-5,
+    "ipopt.acceptable_tol": 1e-3,
+    "ipopt.acceptable_iter": 5,
     "ipopt.linear_solver": "mumps",
     "ipopt.bound_push": 1e-4,
     "ipopt.bound_frac": 1e-4,
@@ -39,7 +39,9 @@ DEFAULT_IPOPT: dict[str, Any] = {
 action bounds: a classical law's bang-bang commands sit on them, and pushing such a start
 1 % into the interior moved IPOPT away from it (measured on a 0.6 s bump episode of the
 rear strut: the skyhook start ended in ``Restoration_Failed`` with the defaults and
-converged in 149 iterations with 1e-4)."""
+converged in 149 iterations with 1e-4). The tolerances (1e-5, acceptable 1e-3 after 5
+iterations) halve the solve time of a 0.8 s bump episode of the empty rear strut (603 s
+with 1e-6 / 1e-4 / 8, 290 s with these) for a ceiling 1e-4 of its gain over passive lower."""
 
 
 @dataclass
