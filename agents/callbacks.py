@@ -152,7 +152,7 @@ def rollout_metrics(scenarios: list[dict[str, Any]], act: Callable[[np.ndarray],
             o, r, term, trunc, info = env.step(actions[i])
             obs[i] = o
             ret[i] += r
-            aw2[i] += info["body_acc_weighted"] ** 2
+            aw2[i] += info["body_acc_weighted_ms"]
             ft2[i] += info["tire_force"] ** 2
             stop[i] += dt[i] * (info["stop_force"] != 0.0)
             steps[i] += 1

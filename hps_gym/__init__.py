@@ -23,14 +23,22 @@ def register_envs() -> None:
     """Register HPSQuarterCar-v0 with Gymnasium (idempotent; runs on ``import hps_gym``).
 
     Gymnasium 1.x has no plugin scan: ``gym.make("hps_gym:HPSQuarterCar-v0")`` (its
-    ``module:id`` form) imports this package first, which registers the env. The
-    registered ``max_episode_steps`` is the episode length, ``duration / dt`` of the
-    keywords made (1000 by default; :mod:`hps_gym._episode`).
-    """
-    from hps_gym._episode import register
+    ``module:id`` form) imports this package first, which registers the env.
 
-    register(ENV_ID, entry_point="hps_gym.envs.quarter_car:HPSQuarterCarEnv",
-             vector_entry_point="hps_gym.envs.vector:HPSQuarterCarVectorEnv")
+    The episode length is ``duration / dt`` of the keywords an env is made with, and the
+    env truncates itself there; the registration therefore holds no fixed
+    ``max_episode_steps`` (``gym.spec(ENV_ID).max_episode_steps`` is None before any
+    ``make``), so ``make`` adds no ``TimeLimit`` that could disagree with it. The made
+    env's ``spec`` says its own length (``env.spec.max_episode_steps``, what
+    ``TimeAwareObservation`` reads), and so does the native vector env's. An explicit
+    ``gym.make(..., max_episode_steps=n)`` still adds ``TimeLimit(n)``.
+    """
+    import gymnasium as gym
+
+    if ENV_ID not in gym.registry:
+        gym.register(id=ENV_ID, entry_point="hps_gym.envs.quarter_car:HPSQuarterCarEnv",
+                     vector_entry_point="hps_gym.envs.vector:HPSQuarterCarVectorEnv",
+                     max_episode_steps=None)
 
 
 _LAZY = {

@@ -85,7 +85,7 @@ def _run(env: Any, act: Callable[[np.ndarray], Any], options: dict[str, Any], se
     while not done:
         obs, reward, terminated, truncated, step_info = env.step(act(obs))
         total += float(reward)
-        aw2 += step_info["body_acc_weighted"] ** 2
+        aw2 += step_info["body_acc_weighted_ms"]
         steps += 1
         done = terminated or truncated
     return total, math.sqrt(aw2 / steps) / info["reference_acceleration"], info["road"]["type"]

@@ -118,7 +118,7 @@ def test_mixed_sh_add_controller_uses_the_crossover(env):
 
 
 def test_continuous_skyhook_opens_fully_when_it_would_have_to_push(env):
-    ctl = C.Skyhook(env, mode="continuous", zeta=1.0)
+    ctl = C.Skyhook(env, zeta=1.0)
     push = _obs(env, body_vel_est=-0.2, deflection_rate=0.1)
     assert ctl.predict(push)[0][0] == 1.0
     pull = _obs(env, body_vel_est=0.2, deflection_rate=0.1)
@@ -126,7 +126,7 @@ def test_continuous_skyhook_opens_fully_when_it_would_have_to_push(env):
 
 
 def test_continuous_skyhook_delivers_the_wanted_force(env, model):
-    ctl = C.Skyhook(env, mode="continuous", zeta=0.5)
+    ctl = C.Skyhook(env, zeta=0.5)
     for vb, vr in ((0.05, 0.08), (-0.05, -0.08), (0.1, 0.3), (-0.1, -0.3)):
         a = ctl.predict(_obs(env, body_vel_est=vb, deflection_rate=vr))[0][0]
         want = ctl.c_sky * abs(vb)
@@ -193,22 +193,20 @@ def test_predict_single_and_batch_agree(env, key):
 
 
 def test_default_construction_for_each_class(env):
-    for cls in (C.Passive, C.BestPassive, C.Skyhook, C.Groundhook, C.Hybrid, C.ADD,
-                C.MixedSHADD):
+    for key, cls in C.CONTROLLERS.items():
         ctl = cls(env)
-        assert isinstance(repr(ctl), str)
+        assert ctl.key == key and isinstance(repr(ctl), str)
+        assert set(ctl.gains) <= set(C.GAIN_SCHEMA.get(key, {"action": None}))
         assert ctl.predict(env.observation_space.sample())[0].shape == (1,)
     assert C.Passive(env).predict(env.observation_space.sample())[0][0] == 0.0
-    assert C.Skyhook(env, mode="on_off").mode == "on_off"
-    with pytest.raises(ValueError, match="mode"):
-        C.Skyhook(env, mode="sometimes")
-    with pytest.raises(KeyError, match="unknown controller"):
+    assert set(C.CONTROLLERS) == set(C.CONTROLLER_KEYS) and set(C.CLASSICAL) < set(C.CONTROLLERS)
+    with pytest.raises(KeyError, match="unknown controller.*valid"):
         C.make_controller("fuzzy", env)
 
 
 def test_construct_from_config_mapping_and_none():
     for spec in (None, {"axle": "rear", "load": "empty"}, hps_gym.EnvConfig(axle="rear")):
-        ctl = C.Skyhook(spec, mode="continuous", zeta=0.5)
+        ctl = C.Skyhook(spec, zeta=0.5)
         assert ctl.c_sky > 0
 
 
@@ -242,14 +240,16 @@ def test_repository_gains_file_is_valid():
 
 
 def test_tuned_gains_are_package_data_and_differ_from_the_defaults():
-    package = Path(C.__file__).resolve().parent
+    package = Path(hps_gym.__file__).resolve().parent
     assert Path(str(C.GAINS_PATH)).resolve().parent == package / "data"
     assert C.load_gains()["hybrid"] != C.DEFAULT_GAINS["hybrid"]
     assert C.Hybrid(None).alpha == C.load_gains()["hybrid"]["alpha"]
 
 
 def test_missing_package_gains_file_is_an_error(tmp_path, monkeypatch):
-    monkeypatch.setattr(C, "GAINS_PATH", tmp_path / "classical_gains.yaml")
+    from hps_gym.controllers import gains
+
+    monkeypatch.setattr(gains, "GAINS_PATH", tmp_path / "classical_gains.yaml")
     with pytest.raises(FileNotFoundError, match="classical_gains.yaml"):
         C.load_gains()
     with pytest.raises(FileNotFoundError, match="classical_gains.yaml"):

@@ -25,7 +25,7 @@ from hps_gym.paper.runs import default_cars
 BAD = "bogus_keyword"
 
 CALLS: dict[str, Callable[[], object]] = {
-    "hps_gym.controllers.make_controller":
+    "hps_gym.controllers.registry.make_controller":
         lambda: controllers.make_controller("skyhook_on_off", None, **{BAD: 1}),
     "hps_gym.envs.config.EnvConfig.coerce": lambda: EnvConfig.coerce(None, **{BAD: 1}),
     "hps_gym.envs.config.EnvConfig.replace": lambda: EnvConfig().replace(**{BAD: 1}),

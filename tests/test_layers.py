@@ -1,9 +1,11 @@
 """Import layers: the library ``hps_gym`` never imports ``agents``; no import cycle in either.
 
 The static checks parse every module with :mod:`ast`. "Never imports" counts
-every import statement, function-level ones included; the cycle check builds
-the graph of the imports a module runs when it is imported (module-level
-statements, not those inside functions), between the modules of one package.
+every import statement, function-level ones included. The cycle checks build
+the graph between the modules of one package twice: of the imports a module runs
+when it is imported (module-level statements), and of every import statement,
+function-level ones included, so that a lazy import cannot hide a circle between
+layers (a module that imports another inside a function still depends on it).
 """
 
 from __future__ import annotations
@@ -75,14 +77,16 @@ def _top_level(tree: ast.Module) -> Iterator[ast.AST]:
             todo.extend(getattr(node, field, []) or [])
 
 
-def _graph(package: str) -> dict[str, set[str]]:
-    """Module -> the modules of the same package it imports at import time."""
+def _graph(package: str, every: bool = False) -> dict[str, set[str]]:
+    """Module -> the modules of the same package it imports at import time (``every``:
+    in any statement, function-level ones included)."""
     mods = _modules(package)
     graph = {}
     for name, path in mods.items():
         tree = ast.parse(path.read_text(), str(path))
+        nodes = ast.walk(tree) if every else _top_level(tree)
         targets = (next((c for c in cands if c in mods), None)
-                   for cands, _ in _imports(name, path, _top_level(tree)))
+                   for cands, _ in _imports(name, path, nodes))
         graph[name] = {t for t in targets if t is not None and t != name}
     return graph
 
@@ -140,9 +144,22 @@ def test_library_never_imports_agents_when_imported():
 
 
 @pytest.mark.parametrize("package", PACKAGES)
-def test_no_import_cycle(package):
-    cycle = _cycle(_graph(package))
+@pytest.mark.parametrize("every", [False, True], ids=["import-time", "every-import"])
+def test_no_import_cycle(package, every):
+    cycle = _cycle(_graph(package, every))
     assert cycle is None, "import cycle: " + " -> ".join(cycle)
+
+
+def test_function_level_imports_count_as_edges(tmp_path, monkeypatch):
+    """A lazy import (inside a function) closes a circle the import-time graph misses."""
+    pkg = tmp_path / "lazy"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "a.py").write_text("from lazy import b\n")
+    (pkg / "b.py").write_text("def f():\n    from lazy import a\n    return a\n")
+    monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
+    assert _cycle(_graph("lazy")) is None
+    assert _cycle(_graph("lazy", every=True)) == ["lazy.a", "lazy.b", "lazy.a"]
 
 
 def test_cycle_finder_reports_the_path():

@@ -116,7 +116,7 @@ def test_smoothed_objective_matches_the_replay(ceiling):
 def _mpc_episode(preview: bool, horizon: int = 8):
     import gymnasium as gym
 
-    from hps_gym.controllers import MPC
+    from hps_gym.optimal import MPC
 
     env = gym.make("HPSQuarterCar-v0", axle="rear", duration=0.4)
     mpc = MPC(env, horizon=horizon, preview=preview)
@@ -145,7 +145,7 @@ def test_mpc_drives_the_env_better_than_passive(preview):
 def test_mpc_rejects_bad_arguments():
     import gymnasium as gym
 
-    from hps_gym.controllers import MPC
+    from hps_gym.optimal import MPC
 
     env = gym.make("HPSQuarterCar-v0", duration=0.1)
     with pytest.raises(ValueError, match="horizon"):

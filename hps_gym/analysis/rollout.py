@@ -149,15 +149,12 @@ def _valve_schedule(actions, a_c, log_r, alpha, max_da, nsub, out):
 
 def valve_schedule(venv: Any, actions: np.ndarray) -> np.ndarray:
     """Orifice area [m^2] of every RK4 substep of a vector env's cars for recorded
-    normalised actions (N, n_steps): (N, n_steps * substeps + 1)."""
-    from hps_gym.envs import core
-
-    c = venv._core
+    normalised actions (N, n_steps): (N, n_steps * substeps + 1) (its public ``valve``)."""
+    v = venv.valve
     nsub = venv.config.substeps
     a = np.ascontiguousarray(actions, dtype=np.float64)
     sched = np.empty((a.shape[0], a.shape[1] * nsub + 1))
-    _valve_schedule(a, c.a_center, float(c.cfg[core.Cfg.LOGR]), float(c.cfg[core.Cfg.ALPHA]),
-                    float(c.cfg[core.Cfg.MAXDA]), nsub, sched)
+    _valve_schedule(a, v.a_center, v.log_ratio, v.alpha, v.max_da, nsub, sched)
     return sched
 
 
@@ -192,7 +189,7 @@ def _replay_metrics(venv: Any, roads: Sequence[Any], actions: np.ndarray,
         for j, s in enumerate(scenarios[lo:hi]):
             sig = {k: sim[k][j] for k in ("body_acc", "tire_force", "deflection",
                                           "orifice_area")}
-            out.append(episode_metrics(sig, fs, venv.car, venv._core.a_max, s.warmup))
+            out.append(episode_metrics(sig, fs, venv.car, venv.valve.a_max, s.warmup))
     return out
 
 
@@ -345,7 +342,7 @@ def sweep(scenarios: Sequence[Scenario], plant: str = "paper", n_threads: int = 
                 extra["substeps"] = _substeps(plant, axle, load, valve)
             kwargs = env_kwargs(plant, axle, load, duration, extra)
             venv = _vector_env(kwargs, len(group) * len(ds), n_threads)
-            acts = [float(np.clip(venv._core.opening(math.pi * d * d / 4.0), -1.0, 1.0))
+            acts = [float(np.clip(venv.valve.action(math.pi * d * d / 4.0), -1.0, 1.0))
                     for d in ds]
             batch = [s for _ in ds for s in group]
             res = run_group(FixedActions(np.repeat(acts, len(group))), batch, kwargs, n_threads)

@@ -23,6 +23,7 @@ from hps_gym.envs.road_dist import RoadSampler, road_sampler
 from hps_gym.rewards import RewardConfig
 from hps_gym.roads import Road
 from hps_gym.validate import is_real, positive
+from hps_gym.valve import ValveMap
 
 __all__ = ["ConfigError", "EnvConfig", "NOISE_SENSORS", "NOISE_SCALES", "TERMINATIONS"]
 
@@ -221,6 +222,14 @@ class EnvConfig:
         """The quarter-car parameters of this config (``params.preset`` + overrides)."""
         return hps_params.preset(self.axle, self.load, self.gas, self.plant,
                                  **dict(self.car_overrides))
+
+    def valve(self, car: hps_params.QuarterCarParams | None = None) -> ValveMap:
+        """The valve of this config (its range around the car's passive orifice, its lag and
+        rate limit at the RK4 step); ``car``: :meth:`car`, when already built."""
+        car = self.car() if car is None else car
+        return ValveMap.of(self.valve_min_diameter, self.valve_max_diameter,
+                           car.strut.orifice_area, self.valve_tau, self.valve_rate,
+                           self.dt / self.substeps)
 
     @property
     def sampler(self) -> RoadSampler:

@@ -43,11 +43,11 @@ from numba import njit, prange
 from hps_gym import physics
 from hps_gym._numba_cache import bind_caches
 from hps_gym.envs.config import NOISE_SENSORS, EnvConfig
-from hps_gym.params import G, circle_area
+from hps_gym.params import G
 from hps_gym.rewards import REWARD_TERMS, chatter_term, comfort_term, tire_load_term, travel_term
 from hps_gym.roads import BumpRoad, ISO8608Road, Road, road_eval, set_profile_row
 from hps_gym.streaming import check_sos
-from hps_gym.valve import action_of_area, area_of_action, center_area, log_ratio
+from hps_gym.valve import action_of_area, area_of_action
 
 # --- layout ----------------------------------------------------------------------------
 
@@ -492,10 +492,7 @@ class Core:
         c = self.config
         r = c.reward
         h = c.dt / c.substeps
-        a_min = circle_area(c.valve_min_diameter)
-        a_max = circle_area(c.valve_max_diameter)
-        a_c = center_area(c.valve_min_diameter, c.valve_max_diameter,
-                          self.car.strut.orifice_area)
+        valve = c.valve(self.car)
         tail: list[float] = []
         offsets = {}
         for key, values in (("sos", self.sos.ravel()), ("prev", c.preview),
@@ -505,9 +502,8 @@ class Core:
             tail.extend(float(v) for v in values)
         values = {
             "DT": c.dt, "H": h, "NSUB": c.substeps,
-            "ALPHA": 1.0 if c.valve_tau == 0 else -math.expm1(-h / c.valve_tau),
-            "MAXDA": math.inf if math.isinf(c.valve_rate) else c.valve_rate * (a_max - a_min) * h,
-            "AC": a_c, "LOGR": log_ratio(c.valve_min_diameter, c.valve_max_diameter),
+            "ALPHA": valve.alpha, "MAXDA": valve.max_da, "AC": valve.a_center,
+            "LOGR": valve.log_ratio,
             "LAMV": math.exp(-c.dt / c.velocity_filter_tau),
             "WC": r.comfort, "WT": r.travel, "WTIRE": r.tire_load, "WCH": r.chatter,
             "WTERM": r.termination, "ONSET": r.travel_onset,
@@ -528,7 +524,9 @@ class Core:
         head = np.zeros(C_HEAD)
         for name, value in values.items():
             head[Cfg[name]] = value
-        self.a_min, self.a_max, self.a_center = a_min, a_max, a_c
+        self.valve = valve
+        """The valve's :class:`~hps_gym.valve.ValveMap` (what ``cfg`` packs of it)."""
+        self.a_min, self.a_max, self.a_center = valve.a_min, valve.a_max, valve.a_center
         return np.concatenate([head, np.asarray(tail, dtype=np.float64)])
 
     # -- roads and reward scales ---------------------------------------------------------

@@ -13,6 +13,7 @@ from gymnasium.envs.registration import EnvSpec
 from hps_gym.envs import core
 from hps_gym.envs.config import EnvConfig
 from hps_gym.envs.road_dist import road_sampler
+from hps_gym.valve import ValveMap
 
 __all__ = ["HPSQuarterCarEnv", "PlantState", "car_spaces", "control_rate"]
 
@@ -31,6 +32,14 @@ def car_spaces(config: EnvConfig, obs_table) -> tuple[tuple[str, ...], spaces.Bo
     if config.action_type == "discrete":
         return names, obs_space, spaces.Discrete(config.n_actions)
     return names, obs_space, spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
+
+def episode_spec(spec: EnvSpec | None, n_steps: int) -> EnvSpec | None:
+    """``spec`` with ``max_episode_steps`` = ``n_steps``, the env's own episode length
+    (``gym.make`` and ``gym.make_vec`` hand an env a spec without one)."""
+    if spec is not None and spec.max_episode_steps != n_steps:
+        spec = dataclasses.replace(spec, max_episode_steps=n_steps)
+    return spec
+
 
 @dataclasses.dataclass(frozen=True)
 class PlantState:
@@ -212,11 +221,12 @@ ENV_DOC = r"""
 
     ## Episode End
 
-    Truncation at ``duration`` = 10 s (1000 steps). The registered
-    ``max_episode_steps`` is this length, ``duration / dt`` of the keywords
-    passed to ``gym.make`` (1000 by default), so gymnasium's ``TimeLimit`` and
-    spec-based wrappers (``TimeAwareObservation``) agree with the env's own
-    truncation. Termination only if asked for
+    Truncation at ``duration`` = 10 s (1000 steps), by the env itself. The
+    registration has no fixed ``max_episode_steps`` (``gym.spec`` shows None
+    before any ``make``), so ``gym.make`` adds no ``TimeLimit``; the made env's
+    ``spec.max_episode_steps`` is its own length, ``duration / dt`` of the
+    keywords (1000 by default), which spec-based wrappers such as
+    ``TimeAwareObservation`` read. Termination only if asked for
     with ``terminate_on``: ``"stop_hit"`` (stop force above ``stop_hit_load`` x
     m_b g) and/or ``"lift_off"`` (the tire load reaches zero).
 
@@ -329,14 +339,18 @@ class HPSQuarterCarEnv(gym.Env[np.ndarray, Any]):
 
     @spec.setter
     def spec(self, value: EnvSpec | None) -> None:
-        if value is not None and value.max_episode_steps != self.config.n_steps:
-            value = dataclasses.replace(value, max_episode_steps=self.config.n_steps)
-        self.__dict__["_spec"] = value
+        self.__dict__["_spec"] = episode_spec(value, self.config.n_steps)
 
     @property
     def dt(self) -> float:
         """Control interval [s]."""
         return self.config.dt
+
+    @property
+    def valve(self) -> ValveMap:
+        """The valve: its action map, lag and rate limit (a frozen
+        :class:`~hps_gym.valve.ValveMap`)."""
+        return self._core.valve
 
     @property
     def a_min(self) -> float:

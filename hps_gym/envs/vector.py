@@ -6,13 +6,14 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from gymnasium.envs.registration import EnvSpec
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from hps_gym.envs import core
 from hps_gym.envs.config import ConfigError, EnvConfig
-from hps_gym.envs.quarter_car import ENV_DOC, car_spaces, control_rate
+from hps_gym.envs.quarter_car import ENV_DOC, car_spaces, control_rate, episode_spec
 from hps_gym.envs.road_dist import road_sampler
 
 __all__ = ["HPSQuarterCarVectorEnv"]
@@ -49,8 +50,9 @@ VECTOR_DOC = r"""
     to the cars just reset.
 
     Arguments: ``num_envs``, ``n_threads`` (None: numba's thread count),
-    ``max_episode_steps`` (what ``gym.make_vec`` passes from the registered spec:
-    it must equal ``duration / dt``, the episode length the cars truncate at),
+    ``max_episode_steps`` (``gym.make_vec`` passes it when asked to: it must equal
+    ``duration / dt``, the episode length the cars truncate at; the env's ``spec``
+    says that length),
     ``render_mode`` (``"rgb_array"``: frame of car 0), and every keyword of
     the single env.
 
@@ -83,6 +85,9 @@ class HPSQuarterCarVectorEnv(VectorEnv):
         self.render_mode = render_mode
         self._core = core.Core(self.config, self.num_envs, n_threads)
         self.car = self._core.car
+        self.valve = self._core.valve
+        """The valve of every car: action map, lag and rate limit (a frozen
+        :class:`~hps_gym.valve.ValveMap`)."""
         self.observation_names, self.single_observation_space, self.single_action_space = \
             car_spaces(self.config, self._core.obs_table)
         self._discrete = self.config.action_type == "discrete"
@@ -109,6 +114,15 @@ class HPSQuarterCarVectorEnv(VectorEnv):
                 raise ValueError(f"{len(seeds)} seeds for {self.num_envs} cars")
         self._np_random, self._np_random_seed = seeding.np_random(seeds[0])
         self._rngs = [seeding.np_random(s)[0] for s in seeds]
+
+    @property
+    def spec(self) -> EnvSpec | None:
+        """The spec ``gym.make_vec`` set, with ``max_episode_steps`` = steps per episode."""
+        return self.__dict__.get("_spec")
+
+    @spec.setter
+    def spec(self, value: EnvSpec | None) -> None:
+        self.__dict__["_spec"] = episode_spec(value, self.config.n_steps)
 
     @property
     def np_randoms(self) -> list[np.random.Generator]:

@@ -4,7 +4,7 @@
   open-loop valve schedule found by direct multiple shooting with IPOPT on a
   smoothed copy of the env's equations, re-simulated on the exact env.
 * :class:`MPC`: receding-horizon nonlinear MPC on the same model, with or
-  without a road preview (also exported by :mod:`hps_gym.controllers`).
+  without a road preview.
 
 Importing this package does not import CasADi; the first solver built does,
 and raises an ImportError naming ``pip install -e ".[optimal]"`` when it is
