@@ -8,7 +8,6 @@ import importlib.util
 import io
 import json
 import math
-import sys
 from collections import defaultdict
 from pathlib import Path
 
@@ -18,11 +17,10 @@ import pytest
 from hps_gym.analysis.ceiling import DATA, MIN_HEADROOM_PCT
 from hps_gym.envs.config import EnvConfig
 from hps_gym.optimal import fraction_of_ceiling, headroom_closed
+from hps_gym.optimal import study as optimal_ceiling
 from hps_gym.optimal.scenario import make_scenario, replay_return, rollout
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-import optimal_ceiling  # noqa: E402
 
 ACROSS_MACHINES = {"rel": 1e-9, "abs": 1e-9}
 """Tolerance of a fresh run against the committed returns. These were computed on

@@ -1,0 +1,139 @@
+"""Agent rows added to committed results without solving anything."""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from hps_gym.optimal.study.cases import FIGURE_SCENARIO, case_of
+from hps_gym.optimal.study.figure import (
+    figure_caption,
+    figure_histories,
+    replay_histories,
+    write_figure,
+)
+from hps_gym.optimal.study.files import (
+    CSV_NAME,
+    META_NAME,
+    SCHEDULES_NAME,
+    provenance,
+    read_rows,
+    read_schedules,
+    typed,
+    write_csv,
+    write_meta,
+)
+from hps_gym.optimal.study.solve import AGENT_PREFIX, agent_row, run_agent
+from hps_gym.optimal.study.tables import write_markdown
+
+__all__ = ["add_agents", "load_agents"]
+
+
+def load_agents(spec: str) -> dict[str, Any]:
+    """Agents by name or path, through the registered agent loaders
+    (:func:`hps_gym.analysis.evaluate.agent_policy`): {NAME: policy}.
+
+    Raises:
+        SystemExit: An agent no loader has.
+    """
+    from hps_gym.analysis.evaluate import agent_policy
+
+    out = {}
+    for n in (n.strip() for n in spec.split(",") if n.strip()):
+        pol = agent_policy(n)
+        if pol is None:
+            raise SystemExit(f"--agents: no agent loader has {n!r}")
+        out[Path(n).name or n] = pol.make(None)
+    return out
+
+
+def _merge_additions(old: Sequence[dict[str, Any]], new: dict[str, Any]
+                     ) -> list[dict[str, Any]]:
+    """Earlier additions less the controllers ``new`` replaces, then ``new``."""
+    out = []
+    for a in old:
+        rest = [c for c in a.get("controllers", []) if c not in new["controllers"]]
+        if rest:
+            out.append(dict(a, controllers=rest))
+    return out + [new]
+
+
+def _mpc_horizon(rows: Sequence[dict[str, Any]], default: int) -> int:
+    for r in rows:
+        m = re.search(r"horizon (\d+) steps", str(r["note"]))
+        if str(r["controller"]).startswith("mpc") and m:
+            return int(m[1])
+    return default
+
+
+def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, version: str,
+               horizon: int, mpc: bool = True) -> None:
+    """Add (or replace) the rows ``agent:NAME`` in the results folder ``data`` and rewrite
+    ``out/ceiling.md`` and its figure, without solving anything.
+
+    Raises:
+        SystemExit: Missing files, a scenario without its passive, best fixed or ceiling
+            row, or an agent whose env scores the passive strut differently.
+    """
+    raw = read_rows(data / CSV_NAME)
+    meta_path = data / META_NAME
+    meta = json.loads(meta_path.read_text()) if meta_path.is_file() else {}
+    if "command" not in meta or "code_version" not in meta:
+        raise SystemExit(f"{meta_path}: no command / code_version of the solve (use "
+                         "--provenance CEILING_MD first)")
+    schedules = read_schedules(data / SCHEDULES_NAME)
+    by_scenario: dict[str, list[dict[str, str]]] = {}
+    for r in raw:
+        by_scenario.setdefault(r["scenario"], []).append(r)
+    figure_name = FIGURE_SCENARIO if FIGURE_SCENARIO in by_scenario else next(iter(by_scenario))
+    new: dict[str, list[dict[str, Any]]] = {}
+    agent_hist: dict[str, Any] = {}
+    for i, (name, rs) in enumerate(by_scenario.items()):
+        by = {r["controller"]: typed(r) for r in rs}
+        missing = [c for c in ("passive", "best_constant", "ceiling") if c not in by]
+        if missing:
+            raise SystemExit(f"{data / CSV_NAME}: scenario {name!r} has no {missing} row(s)")
+        case = case_of(rs[0])
+        j_p, j_b, j_c = (by[c]["episode_return"] for c in ("passive", "best_constant",
+                                                            "ceiling"))
+        for agent, pol in agents.items():
+            ro = run_agent(case, pol, passive_return=j_p)
+            new.setdefault(name, []).append(agent_row(case, agent, pol, ro, j_p, j_b, j_c))
+            if name == figure_name:
+                agent_hist[AGENT_PREFIX + agent] = ro.signals
+        print(f"[{i + 1}/{len(by_scenario)}] {name}: " + ", ".join(
+            f"{r['controller']} {r['episode_return']:.3f}" for r in new[name]), flush=True)
+    replaced = {AGENT_PREFIX + a for a in agents}
+    merged: list[dict[str, Any]] = []
+    for name, rs in by_scenario.items():
+        keep = [r for r in rs if r["controller"] not in replaced]
+        k = next((j for j, r in enumerate(keep) if r["controller"] == "ceiling"), len(keep))
+        merged += keep[:k] + new[name] + keep[k:]
+    write_csv(data / CSV_NAME, merged)
+    additions = _merge_additions(meta.get("additions", []), {
+        "controllers": sorted(replaced, key=list(replaced).index), "command": command,
+        "code_version": version})
+    n = meta.get("scenarios", len(by_scenario))
+    write_meta(meta_path, meta["command"], meta["code_version"], n, additions)
+    rows = [typed(r) for r in merged]
+    horizon = _mpc_horizon(rows, horizon)
+    by = {r["controller"]: r for r in rows if r["scenario"] == figure_name}
+    case = case_of(by["ceiling"])
+    hist, law, dt = replay_histories(case, by, schedules[figure_name], horizon if mpc else None)
+    hist = figure_histories({**hist, **agent_hist}, law)
+    figure = "ceiling_time_histories.png"
+    write_figure(out / figure, hist, dt, f"{case.name}, {case.duration:g} s", law)
+    md = out / "ceiling.md"
+    wall = None
+    if md.is_file():
+        p = provenance(md.read_text())
+        if (p["command"], p["version"]) == (meta["command"], meta["code_version"]):
+            wall = p["wall_min"]
+    prov = {"command": meta["command"], "version": meta["code_version"], "n_scenarios": n,
+            "wall_min": wall}
+    write_markdown(md, rows, prov, horizon, figure, data, additions,
+                   figure_caption(case, hist, law))
+

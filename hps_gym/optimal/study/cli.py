@@ -1,0 +1,120 @@
+"""``hps-gym ceiling``: the semi-active ceiling and the MPC rows on the study's scenarios."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hps_gym.optimal.study.additions import add_agents, load_agents
+from hps_gym.optimal.study.cases import FIGURE_SCENARIO, cases
+from hps_gym.optimal.study.figure import figure_caption, figure_histories, write_figure
+from hps_gym.optimal.study.files import (
+    CSV_NAME,
+    DATA_OUT,
+    META_NAME,
+    REPO,
+    SCHEDULES_NAME,
+    git_version,
+    provenance,
+    write_csv,
+    write_meta,
+    write_schedules,
+)
+from hps_gym.optimal.study.solve import AGENT_PREFIX, horizon_study, solve_all
+from hps_gym.optimal.study.tables import write_markdown
+
+__all__ = ["main"]
+
+
+def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> int:
+    """Run the study (or its ``--provenance``, ``--add-agents``, ``--horizon-study`` modes);
+    ``prog`` is how the command is named in the files it writes."""
+    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
+    ap.add_argument("--out", type=Path, default=Path("docs") / "optimal",
+                    help="folder of ceiling.md and the figure (default: docs/optimal)")
+    ap.add_argument("--data-out", type=Path, default=DATA_OUT,
+                    help=f"folder of {CSV_NAME}, {SCHEDULES_NAME} and {META_NAME} (default: "
+                         "the package data, hps_gym/data/optimal)")
+    ap.add_argument("--provenance", type=Path, default=None, metavar="CEILING_MD",
+                    help=f"only rewrite {META_NAME} from the header of this ceiling.md "
+                         "(after moving its CSVs into the package data)")
+    ap.add_argument("--all", action="store_true",
+                    help="also the first road of each family on every axle and load (48 "
+                         "scenarios; default: front full and rear empty of every road, 36)")
+    ap.add_argument("--duration", type=float, default=2.0, help="episode length [s]")
+    ap.add_argument("--horizon", type=int, default=20, help="MPC horizon [control steps]")
+    ap.add_argument("--no-mpc", action="store_true",
+                    help="skip the MPC rows (with --add-agents: the figure's MPC trace)")
+    ap.add_argument("--scenarios", default="",
+                    help="comma-separated scenario names (of any axle x load)")
+    ap.add_argument("--agents", default="", metavar="NAME[,NAME...]",
+                    help="shipped agents (agents/pretrained) to roll as controllers "
+                         f"{AGENT_PREFIX}NAME")
+    ap.add_argument("--add-agents", action="store_true",
+                    help="only add (or replace) the --agents rows in the results of "
+                         "--data-out and rewrite --out's ceiling.md and figure (no solve)")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="worker processes solving scenarios in parallel (one per core at "
+                         "most; each single-threaded; the results are written in scenario "
+                         "order)")
+    ap.add_argument("--horizon-study", default="",
+                    help="comma-separated MPC horizons: compare them on the first scenario "
+                         "and print a table (no files written)")
+    args = ap.parse_args(argv)
+    if args.provenance is not None:
+        p = provenance(args.provenance.read_text())
+        write_meta(args.data_out / META_NAME, p["command"], p["version"], p["n_scenarios"],
+                   p["additions"])
+        return 0
+    command = f"{prog} " + " ".join(
+        a if not a.startswith("/") else os.path.relpath(a, REPO) for a in
+        (argv if argv is not None else sys.argv[1:]))
+    version = git_version()  # the code that runs, read before it runs
+    agents = load_agents(args.agents)
+    if args.add_agents:
+        if not agents:
+            raise SystemExit("--add-agents needs --agents NAME[,NAME...]")
+        add_agents(args.data_out, args.out, agents, command.strip(), version, args.horizon,
+                   mpc=not args.no_mpc)
+        return 0
+    todo = cases(args.all, args.duration, [s for s in args.scenarios.split(",") if s])
+    if args.horizon_study:
+        horizon_study(todo[0], [int(h) for h in args.horizon_study.split(",")])
+        return 0
+    rows: list[dict[str, Any]] = []
+    schedules: dict[str, np.ndarray] = {}
+    figure_data = None
+    t0 = time.perf_counter()
+    for i, (case, case_rows, data, wall) in enumerate(
+            solve_all(todo, args.horizon, not args.no_mpc, agents, args.jobs)):
+        rows += case_rows
+        if case.name == FIGURE_SCENARIO or figure_data is None:
+            figure_data = (case, data)
+        c = next(r for r in case_rows if r["controller"] == "ceiling")
+        print(f"[{i + 1}/{len(todo)}] {case.name}: ceiling {c['episode_return']:.3f} "
+              f"({wall:.0f} s)", flush=True)
+        schedules[case.name] = data["schedule"]
+        write_csv(args.data_out / CSV_NAME, rows)
+        write_schedules(args.data_out / SCHEDULES_NAME, schedules)
+        write_meta(args.data_out / META_NAME, command.strip(), version, len(schedules))
+    figure, caption = None, ""
+    if figure_data is not None:
+        case, data = figure_data
+        figure = "ceiling_time_histories.png"
+        hist = figure_histories(data["histories"], data["best_law"])
+        write_figure(args.out / figure, hist, data["dt"], f"{case.name}, {case.duration:g} s",
+                     data["best_law"])
+        caption = figure_caption(case, hist, data["best_law"])
+    prov = {"command": command.strip(), "version": version, "n_scenarios": len(schedules),
+            "wall_min": (time.perf_counter() - t0) / 60}
+    write_markdown(args.out / "ceiling.md", rows, prov, args.horizon, figure, args.data_out,
+                   caption=caption)
+    return 0
+
