@@ -8,6 +8,7 @@ never imports torch):
     hps-gym reproduce  the paper's figures and numbers (docs/reproduction)
     hps-gym list       presets, plants, road types, shipped agents and configs
     hps-gym baselines  returns of the trivial policies (passive, open, closed)
+    hps-gym tune-laws  tune the classical laws and fixed openings on the training roads
     hps-gym ceiling    the semi-active ceiling and MPC on short scenarios (needs [optimal])
     hps-gym train      train an SB3 agent from a configs/ file   (needs [agents])
     hps-gym tune       an Optuna study over a configs/ search space (needs [agents])
@@ -29,6 +30,8 @@ COMMANDS = {
     "reproduce": ("hps_gym.paper", "reproduce the paper's figures and numbers"),
     "list": ("hps_gym.listing", "presets, plants, road types, shipped agents and configs"),
     "baselines": ("hps_gym.baselines", "returns of the trivial policies on the default roads"),
+    "tune-laws": ("hps_gym.analysis.tuning", "tune the classical laws and the best fixed "
+                  "openings on the training roads"),
     "ceiling": ("hps_gym.optimal.study", "the semi-active ceiling and MPC on short scenarios "
                 "(extra: optimal)"),
     "train": ("hps_gym_agents.train", "train a Stable-Baselines3 agent (extra: agents)"),
