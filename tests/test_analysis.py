@@ -12,7 +12,17 @@ import pytest
 from scipy import stats
 
 from hps_gym import controllers
-from hps_gym.analysis import ceiling, evaluate, frontier, report, rollout, suite, summary
+from hps_gym.analysis import (
+    ceiling,
+    ceiling_section,
+    evaluate,
+    findings,
+    frontier,
+    phrases,
+    rollout,
+    suite,
+    summary,
+)
 from hps_gym.analysis import statistics as st
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -233,15 +243,15 @@ def test_sign_rule_withholds_a_change_whose_sign_flips_between_families():
 
 
 def test_report_says_better_only_when_the_interval_excludes_zero():
-    assert report.verdict(st.Estimate(2.0, 0.5, 3.5, 5)) == "better"
-    assert report.verdict(st.Estimate(-2.0, -3.5, -0.5, 5)) == "worse"
-    assert report.verdict(st.Estimate(2.0, -0.1, 4.1, 5)) == "not distinguishable"
-    assert report.verdict(st.Estimate(2.0, math.nan, math.nan, 1)) == "not distinguishable"
-    assert report.frontier_verdict(st.Estimate(-3, -5, -1, 5)).startswith("more comfortable")
-    assert report.frontier_verdict(st.Estimate(-3, -5, 1, 5)).startswith("on the passive")
-    assert report.frontier_verdict(st.Estimate(3, 1, 5, 5)).startswith("less comfortable")
-    assert "one seed only" in report.frontier_verdict(st.Estimate(-3, math.nan, math.nan, 1))
-    assert "no frontier" in report.frontier_verdict(st.Estimate(math.nan, math.nan, math.nan, 0))
+    assert phrases.verdict(st.Estimate(2.0, 0.5, 3.5, 5)) == "better"
+    assert phrases.verdict(st.Estimate(-2.0, -3.5, -0.5, 5)) == "worse"
+    assert phrases.verdict(st.Estimate(2.0, -0.1, 4.1, 5)) == "not distinguishable"
+    assert phrases.verdict(st.Estimate(2.0, math.nan, math.nan, 1)) == "not distinguishable"
+    assert phrases.frontier_verdict(st.Estimate(-3, -5, -1, 5)).startswith("more comfortable")
+    assert phrases.frontier_verdict(st.Estimate(-3, -5, 1, 5)).startswith("on the passive")
+    assert phrases.frontier_verdict(st.Estimate(3, 1, 5, 5)).startswith("less comfortable")
+    assert "one seed only" in phrases.frontier_verdict(st.Estimate(-3, math.nan, math.nan, 1))
+    assert "no frontier" in phrases.frontier_verdict(st.Estimate(math.nan, math.nan, math.nan, 0))
 
 
 def test_report_prose_follows_the_numbers():
@@ -258,7 +268,7 @@ def test_report_prose_follows_the_numbers():
     for rows, word in ((ref + fixed + clear, "it is better"),
                        (ref + fixed + noisy, "it is not distinguishable")):
         table, _ = summary.summarise(rows)
-        text = "\n".join(report._prose(rows, table, pols, "paper"))
+        text = "\n".join(findings.prose(rows, table, pols, "paper"))
         assert word in text, text
 
 
@@ -353,7 +363,7 @@ def _check_ceiling_columns(columns, rows, md):
     assert mpc["objective"] == mpc["frontier_gain"] == ""
     assert float(by[("ceiling", "field", ceiling.set_name("sine"))]["fraction_of_ceiling"]) == 1.0
     assert not any(k[2] in ("all", "heldout") for k in by if k[0] in ceiling.OFFLINE)
-    assert f"## {report.CEILING_TITLE}" in md
+    assert f"## {ceiling_section.CEILING_TITLE}" in md
     assert ceiling.load().meta["code_version"] in md
     assert "not a proven global bound" in md and "Per road and case" in md
     assert "1/a_ref" in md  # what the MPC rows are given
@@ -427,7 +437,7 @@ def test_ceiling_section_prose_follows_the_numbers():
     pols = {"paper": [rollout.Policy("passive", "Passive", None, kind="passive"),
                       rollout.Policy("law", "Law", None, kind="law", best=True),
                       rollout.Policy("agent:x", "agent x", None, kind="agent")]}
-    text = "\n".join(report.ceiling_section(c, pols))
+    text = "\n".join(ceiling_section.ceiling_section(c, pols))
     assert "on 2 short scenarios (2 s episodes" in text
     assert "code version `abc`" in text and "not a proven global bound" in text
     assert ("Law (the best law on the validation roads) closes -0.44 of the headroom, so it "
@@ -439,7 +449,7 @@ def test_ceiling_section_prose_follows_the_numbers():
     assert "2 scenarios on 2 roads (ISO D, ISO C)" in text
     assert "| ISO C | rear empty | 2.5 | 0.86 / n/a | 1.14 / n/a |" in text  # 2.5 % < 10 %
     assert "Not in the committed results (no yardsticks): agent x." in text
-    empty = "\n".join(report.ceiling_section(None, pols))
+    empty = "\n".join(ceiling_section.ceiling_section(None, pols))
     assert "No committed ceiling results" in empty
 
 
