@@ -112,14 +112,22 @@ def test_a_randomized_agent_names_no_plant():
 
 
 def _ttq():
-    import importlib.util
-    from pathlib import Path
+    from agents import quality
 
-    path = Path(__file__).resolve().parents[1] / "scripts" / "time_to_quality.py"
-    spec = importlib.util.spec_from_file_location("time_to_quality", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return quality
+
+
+def test_agent_table_reads_the_paired_comparisons_of_a_report(tmp_path):
+    (tmp_path / "summary.csv").write_text(
+        "controller,plant,family,objective,objective_lo,objective_hi,frontier_gain\n"
+        "hybrid,field,bump,40,39,41,-5\n"
+        "agent:x,field,bump,42,40,44,-7\n")
+    (tmp_path / "comparisons.csv").write_text(
+        "plant,family,controller,versus,difference,difference_lo,difference_hi,n,verdict\n"
+        "field,bump,agent:x,hybrid,2,0.5,3.5,5,better\n")
+    text = _ttq().agent_table(tmp_path)
+    assert "| field | bump | hybrid +40.0 [+39.0, +41.0] | +42.0; +2.0 [+0.5, +3.5] n = 5, " \
+           "better; fg -7.0 |" in text
 
 
 def test_time_to_quality_bar_is_the_best_law_per_plant_and_the_first_crossing():
