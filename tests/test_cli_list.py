@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -30,7 +31,11 @@ def test_list_shows_presets_plants_roads_agents_and_configs(capsys) -> None:
     agents_section = out.split("shipped agents:\n", 1)[1].split("\n\n", 1)[0]
     for name in ("sensors-v2", "preview-v2", "td3-long", "td3"):
         assert f"  {name} " in agents_section and f"load_pretrained({name!r})" in out
-    assert "validation objective +39.3 % vs passive" in agents_section
+    import yaml
+
+    shipped = Path(hps_gym.__file__).resolve().parents[1] / "agents" / "pretrained"
+    best = yaml.safe_load((shipped / "sensors-v2" / "agent.yml").read_text())["training"]["best"]
+    assert f"validation objective {best['val_objective']:+.1f} % vs passive" in agents_section
     assert "configs/td3.yml" in out and "configs/search/ppo.yml" in out
 
 

@@ -21,8 +21,10 @@ def test_ci_runs_the_readme_test_command():
 def test_readme_install_uses_the_constraints_file():
     readme = (ROOT / "README.md").read_text()
     assert "-c constraints.txt" in readme
-    pins = (ROOT / "constraints.txt").read_text().splitlines()
-    assert "torch==2.13.0" in pins
+    pins = dict(line.split("==", 1) for line in (ROOT / "constraints.txt").read_text()
+                .splitlines() if "==" in line)
+    assert "torch" in pins  # an unpinned torch resolves to a multi-GB CUDA build
+    assert f"torch {pins['torch']}" in readme  # the README names the pinned version
 
 
 def test_ci_installs_the_optimal_extra():
