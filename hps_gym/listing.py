@@ -8,7 +8,8 @@ imports those packages by name; an entry point that fails to load is listed
 with its error.
 
     hps-gym list            # every section
-    hps-gym list roads      # one section (a prefix of its title is enough)
+    hps-gym list roads      # one section: a word of its title, or its start, is enough
+    hps-gym list agents configs
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from collections.abc import Iterable, Mapping
 from importlib import metadata
 from typing import Any
 
-__all__ = ["CATALOG_GROUP", "format_sections", "main", "sections"]
+__all__ = ["CATALOG_GROUP", "format_sections", "main", "matches", "sections"]
 
 CATALOG_GROUP = "hps_gym.catalog"
 """Entry point group: each entry point is a callable returning
@@ -40,9 +41,7 @@ def _choices(options: Iterable[str], notes: Mapping[str, str]) -> list[tuple[str
 
 def _plants(params: Any) -> list[tuple[str, str]]:
     """``params.PLANTS`` (a sequence of names or a mapping name -> description)."""
-    plants = getattr(params, "PLANTS", None)
-    if plants is None:
-        return [("paper", "the paper's quarter car and strut (the only plant)")]
+    plants = params.PLANTS
     if isinstance(plants, Mapping):
         return [(str(k), str(v)) for k, v in plants.items()]
     return [(str(p), "") for p in plants]
@@ -116,6 +115,20 @@ def format_sections(found: Mapping[str, list[tuple[str, str]]]) -> str:
     return "\n".join(lines).rstrip() + "\n"
 
 
+def _stem(word: str) -> str:
+    return word.lower().rstrip("s")
+
+
+def matches(title: str, query: str) -> bool:
+    """A section title matches a query when the title starts with it or one of its words
+    starts with it, singular and plural alike (``roads`` finds "road types", ``agents``
+    "shipped agents")."""
+    words = title.lower().replace("(", " ").split()
+    q = _stem(query)
+    return bool(q) and (title.lower().startswith(query.lower())
+                        or any(_stem(w).startswith(q) for w in words))
+
+
 def main(argv: list[str] | None = None) -> int:
     """Print the listing (or the sections whose titles start with the given words)."""
     parser = argparse.ArgumentParser(prog="hps-gym list", description=__doc__.splitlines()[0])
@@ -123,8 +136,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     found = sections()
     if args.section:
-        wanted = [s.lower() for s in args.section]
-        found = {t: r for t, r in found.items() if any(t.lower().startswith(w) for w in wanted)}
+        found = {t: r for t, r in found.items() if any(matches(t, w) for w in args.section)}
         if not found:
             print(f"hps-gym list: no section starts with {args.section}; sections: "
                   f"{[t.split(' (')[0] for t in sections()]}", file=sys.stderr)

@@ -53,6 +53,10 @@ def test_one_section_and_an_unknown_one(capsys) -> None:
     assert out.startswith("road types") and "axles" not in out
     assert cli.main(["list", "nothing"]) == 2
     assert "sections: ['axles'" in capsys.readouterr().err
+    for query, title in (("roads", "road types"), ("agents", "shipped agents"),
+                         ("config", "configs")):  # a word of the title, singular or plural
+        assert cli.main(["list", query]) == 0, query
+        assert capsys.readouterr().out.startswith(title), query
 
 
 def test_without_the_agents_entry_point_the_sections_say_how_to_get_them(monkeypatch) -> None:
