@@ -11,10 +11,11 @@ from hypothesis import strategies as st
 from scipy import signal
 
 from hps_gym import comfort as c
+from hps_gym.comfort.weighting import analog_factors
 
 # ISO 2631-1:1997 Table 3 (principal weightings), factors x1000 at the nominal
 # one-third-octave band centre frequencies. These were checked against the
-# Annex A definition implemented in comfort.py (agreement within 0.35 %) and
+# Annex A definition implemented in hps_gym.comfort.weighting (agreement within 0.35 %) and
 # against an independent copy of Table 3 (github ISO2631Analyzer listing).
 # Note: the Wk values 319 (40 Hz) and 187 (63 Hz) quoted in the task brief are
 # not the standard's; Table 3 has 314 and 186, and the definition gives 314.4
@@ -43,7 +44,7 @@ def _analog_complex(weighting: str, f: np.ndarray) -> np.ndarray:
     """Complex analog response straight from the Annex A factor polynomials."""
     s = 2j * np.pi * np.asarray(f, dtype=float)
     h = np.ones_like(s)
-    for b, a in c._analog_factors(weighting):
+    for b, a in analog_factors(weighting):
         h = h * np.polyval(b, s) / np.polyval(a, s)
     return h
 
