@@ -48,7 +48,8 @@ def helper(x):
 PROBE = """
 import json, kernel_mod
 value = kernel_mod.kernel(1)
-stamp = kernel_mod.kernel._cache._cache_file._source_stamp
+from hps_gym._numba_cache import stamp_holder
+stamp = stamp_holder(kernel_mod.kernel)._source_stamp
 print(json.dumps({"value": value, "hits": sum(kernel_mod.kernel.stats.cache_hits.values()),
                   "stamp": repr(stamp)}))
 """

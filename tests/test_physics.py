@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import inspect
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -243,12 +245,27 @@ def test_parameter_validation_names_the_bad_value():
 
 
 def test_physics_caches_are_bound_to_the_roads_source():
-    """Editing roads.py or streaming.py must recompile the physics kernels that inline them."""
-    from hps_gym._numba_cache import source_hash
+    """Editing any file of hps_gym.roads, or streaming.py, must recompile the physics kernels.
 
-    stamp = physics.advance._cache._cache_file._source_stamp
+    The stamp must be the hash of the dependencies physics.py binds, and those must
+    hold the file of every kernel physics takes from another module and of the slot
+    constants its kernels read: a dependency left out, or a package hashed by its
+    ``__init__.py`` only, fails here.
+    """
+    from numba.extending import is_jitted
+
+    from hps_gym._numba_cache import source_files, source_hash, stamp_holder
+
+    dependencies = ["hps_gym.roads", "hps_gym.streaming"]
+    stamp = stamp_holder(physics.advance)._source_stamp
     assert isinstance(stamp, tuple)
-    assert stamp[1] == source_hash(["hps_gym.roads", "hps_gym.streaming"])
+    assert stamp[1] == source_hash(dependencies)
+    inlined = [obj.py_func for obj in vars(physics).values()
+               if is_jitted(obj) and obj.py_func.__module__ != physics.__name__]
+    assert {f.__name__ for f in inlined} >= {"road_eval", "tire_road_eval", "sos_block_flat"}
+    hashed = set(source_files(dependencies))
+    for obj in [*inlined, roads.Sine, roads.Bump, roads.Profile]:
+        assert Path(inspect.getfile(obj)) in hashed, obj
 
 
 @pytest.mark.parametrize("car", CARS, ids=IDS)
