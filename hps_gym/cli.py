@@ -10,6 +10,8 @@ never imports torch):
     hps-gym baselines  returns of the trivial policies (passive, open, closed)
     hps-gym tune-laws  tune the classical laws and fixed openings on the training roads
     hps-gym ceiling    the semi-active ceiling and MPC on short scenarios (needs [optimal])
+    hps-gym bench      steps per second of the env (docs/benchmarks.md); --training
+                       the SB3 learn loop's throughput (needs [agents])
     hps-gym train      train an SB3 agent from a configs/ file   (needs [agents])
     hps-gym tune       an Optuna study over a configs/ search space (needs [agents])
     hps-gym --version  the installed version
@@ -34,6 +36,8 @@ COMMANDS = {
                   "openings on the training roads"),
     "ceiling": ("hps_gym.optimal.study", "the semi-active ceiling and MPC on short scenarios "
                 "(extra: optimal)"),
+    "bench": ("hps_gym.bench.cli", "steps per second of the env, single and vector "
+              "(docs/benchmarks.md)"),
     "train": ("hps_gym_agents.train", "train a Stable-Baselines3 agent (extra: agents)"),
     "tune": ("hps_gym_agents.tune", "Optuna study over hyperparameters (extra: agents)"),
 }

@@ -1,65 +1,33 @@
-"""scripts/benchmark.py keeps working and its API floor stays the real env's API.
+"""The benchmark scripts start, `hps-gym bench --training` measures, the docs keep their parts.
 
-No timing is asserted here (speed targets live in the script and its recorded
-results, docs/benchmarks.md); these tests only keep the script honest.
+No timing is asserted here (speed targets live in the benchmark and its recorded
+results, docs/benchmarks.md); these tests only keep the commands honest. The
+measuring and writing functions are unit-tested in tests/test_bench.py.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import math
+import subprocess
+import sys
 from pathlib import Path
 
-import gymnasium as gym
-import numpy as np
 import pytest
 
-import hps_gym  # noqa: F401
+from hps_gym.bench import cli as bench_cli
+from hps_gym.bench import markdown, report, training_report
+from hps_gym.bench.markdown import TRAIN_BEGIN, TRAIN_END
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.fixture(scope="module")
-def bench():
-    spec = importlib.util.spec_from_file_location("benchmark", ROOT / "scripts" / "benchmark.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_api_floor_env_has_the_real_envs_spaces_wrappers_and_info(bench):
-    floor = bench.make_floor_env()
-    real = gym.make("HPSQuarterCar-v0")
-    assert floor.observation_space == real.observation_space
-    assert floor.action_space == real.action_space
-    assert [type(w) for w in _wrappers(floor)] == [type(w) for w in _wrappers(real)]
-    floor.reset(seed=0)
-    real.reset(seed=0)
-    action = np.array([0.3], dtype=np.float32)
-    f_obs, f_rew, *_, f_info = floor.step(action)
-    r_obs, r_rew, *_, r_info = real.step(action)
-    assert f_obs.dtype == r_obs.dtype and f_obs.shape == r_obs.shape
-    assert floor.observation_space.contains(f_obs)
-    assert list(f_info) == list(r_info)
-    assert all(type(v) is float for v in f_info.values())
-    obs2 = floor.step(action)[0]
-    assert obs2 is not f_obs  # a fresh array each step, like the real env
-    with pytest.raises(ValueError, match="not finite"):
-        floor.step(np.array([np.nan], dtype=np.float32))
-
-
-def _wrappers(env):
-    out = []
-    while isinstance(env, gym.Wrapper):
-        out.append(env)
-        env = env.env
-    return out
-
-
-def test_physics_bound_reports_every_road(bench):
-    figures = bench.bench_physics_one_car(steps=20, repeats=1)
-    assert set(figures) == set(bench.BOUND_ROADS)
-    assert all(math.isfinite(us) and us > 0 for us in figures.values())
+@pytest.mark.parametrize("script, words", [
+    ("benchmark.py", "--training-quick"),
+])
+def test_script_help(script, words):
+    res = subprocess.run([sys.executable, str(ROOT / "scripts" / script), "--help"],
+                         capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert res.stdout.startswith("usage:") and words in res.stdout
 
 
 # --- training throughput (--training) -------------------------------------------------
@@ -68,22 +36,33 @@ OLD_SECTION_BODY = "stale training figures"
 
 
 @pytest.fixture(scope="module")
-def quick_training(bench, tmp_path_factory):
-    """``--training-quick`` run once into a doc that already holds other content."""
+def throughput():
+    pytest.importorskip("stable_baselines3")
+    from agents import throughput
+
+    return throughput
+
+
+@pytest.fixture(scope="module")
+def quick_training(throughput, tmp_path_factory):
+    """``hps-gym bench --training-quick`` run once into a doc that already holds other content."""
     doc = tmp_path_factory.mktemp("bench") / "benchmarks.md"
-    doc.write_text(f"# Benchmarks\n\nenv figures stay\n\n{bench.TRAIN_BEGIN}\n"
-                   f"{OLD_SECTION_BODY}\n{bench.TRAIN_END}\n\n## After\n\ntail stays\n")
+    doc.write_text(f"# Benchmarks\n\nenv figures stay\n\n{TRAIN_BEGIN}\n"
+                   f"{OLD_SECTION_BODY}\n{TRAIN_END}\n\n## After\n\ntail stays\n")
     captured = {}
-    run = bench.run_training
+    run = throughput.run_training
 
     def spy(*args, **kwargs):
+        captured["args"] = args
         captured["rows"] = run(*args, **kwargs)
         return captured["rows"]
 
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(bench, "run_training", spy)
-        assert bench.main(["--training-quick", "--doc", str(doc)]) == 0
-    return doc.read_text(), captured["rows"]
+        # the checkout's agents folder (hps_gym_agents may be another checkout's install)
+        mp.setattr(bench_cli, "_training_module", lambda: throughput)
+        mp.setattr(throughput, "run_training", spy)
+        assert bench_cli.main(["--training-quick", "--doc", str(doc)]) == 0
+    return doc.read_text(), captured["rows"], captured["args"]
 
 
 def _table(text: str, heading: str) -> list[dict[str, str]]:
@@ -95,18 +74,27 @@ def _table(text: str, heading: str) -> list[dict[str, str]]:
     return [dict(zip(header, row, strict=True)) for row in body]
 
 
-def test_training_quick_replaces_only_its_section(bench, quick_training):
-    text, _ = quick_training
+def test_training_quick_runs_the_quick_budget_once_and_records_its_command(throughput,
+                                                                           quick_training):
+    text, _, (budget, rounds, _doc, command) = quick_training
+    assert budget == throughput.QUICK_BUDGET and rounds == 1
+    assert command.startswith("hps-gym bench --training-quick --doc ")
+    assert f"Generated by `{command}`" in text
+    assert throughput.budget_line(budget) in text
+
+
+def test_training_quick_replaces_only_its_section(quick_training):
+    text, _, _ = quick_training
     assert text.startswith("# Benchmarks\n\nenv figures stay\n")
     assert text.rstrip().endswith("## After\n\ntail stays")
     assert OLD_SECTION_BODY not in text
-    assert text.count(bench.TRAIN_BEGIN) == 1 and text.count(bench.TRAIN_END) == 1
+    assert text.count(TRAIN_BEGIN) == 1 and text.count(TRAIN_END) == 1
 
 
-def test_training_table_is_computed_from_the_measurements(bench, quick_training):
-    text, rows = quick_training
+def test_training_table_is_computed_from_the_measurements(throughput, quick_training):
+    text, rows, _ = quick_training
     table = _table(text, "### Every setup")
-    assert [r["setup"] for r in table] == [s.label for s in bench.training_setups()]
+    assert [r["setup"] for r in table] == [s.label for s in throughput.training_setups()]
     assert list(table[0]) == [
         "algo", "setup", "env", "cars", "torch threads", "net", "batch",
         "grad steps / 1k env steps", "env steps timed", "wall s", "steps/s", "vs (a)",
@@ -134,7 +122,7 @@ def test_training_table_is_computed_from_the_measurements(bench, quick_training)
 
 
 def test_training_setups_apply_their_overrides(quick_training):
-    _, rows = quick_training
+    _, rows, _ = quick_training
     by_label = {r["label"]: r for r in rows}
     assert by_label["(c) configs/ppo.yml"]["cars"] == 64
     assert by_label["(d) `n_envs=256`"]["cars"] == 256
@@ -147,51 +135,88 @@ def test_training_setups_apply_their_overrides(quick_training):
         sac["(c) configs/sac.yml"]["grads_per_1k"] / 4)
 
 
-def test_ratios_follow_the_numbers(bench):
-    setups = [bench.TrainSetup("ppo", g, env) for g, env in
+def _run(steps: int, wall: float, cpu: float) -> dict[str, float | int | str]:
+    return {"steps": steps, "wall": wall, "cpu": cpu, "load": 1.0, "cars": 8, "threads": 1,
+            "net": "64-64", "batch": 64, "grads_per_1k": 1.0}
+
+
+def test_ratios_follow_the_numbers(throughput):
+    setups = [throughput.TrainSetup("ppo", g, env) for g, env in
               (("a", "HPSQuarterCar-v0"), ("b", "CartPole-v1"), ("c", "HPSQuarterCar-v0"))]
     runs = {"a": (1000, 2.0, 4.0), "b": (1000, 1.0, 1.0), "c": (3000, 1.5, 2.0)}
-    rows = []
-    for s in setups:
-        steps, wall, cpu = runs[s.group]
-        rows.append(bench.summarise(s, [{"steps": steps, "wall": wall, "cpu": cpu, "load": 1.0,
-                                         "cars": 8, "threads": 1, "net": "64-64", "batch": 64,
-                                         "grads_per_1k": 1.0}]))
-    bench.add_ratios(rows)
+    rows = [throughput.summarise(s, [_run(*runs[s.group])]) for s in setups]
+    throughput.add_ratios(rows)
     assert [r["vs_a"] for r in rows] == pytest.approx([1.0, 2.0, 4.0])
     assert [r["cpu_vs_a"] for r in rows] == pytest.approx([1.0, 4.0, 6.0])
-    assert "| PPO | 500 | CartPole-v1 | 1,000 | 0.50x | 0.25x |" in bench.peer_table(rows)
-    assert bench.spread_line(rows) is None  # one round
+    assert "| PPO | 500 | CartPole-v1 | 1,000 | 0.50x | 0.25x |" in \
+        training_report.peer_table(rows)
+    assert training_report.spread_line(rows) is None  # one round
 
 
-def test_rounds_give_medians_and_their_spread(bench):
-    setup = bench.TrainSetup("ppo", "a")
-    common = {"load": 1.0, "cars": 8, "threads": 1, "net": "64-64", "batch": 64,
-              "grads_per_1k": 1.0}
-    runs = [{"steps": 1000, "wall": w, "cpu": c, **common} for w, c in ((1.0, 1.0), (2.0, 1.25))]
-    row = bench.add_ratios([bench.summarise(setup, runs)])[0]
+def test_rounds_give_medians_and_their_spread(throughput):
+    setup = throughput.TrainSetup("ppo", "a")
+    runs = [_run(1000, w, c) for w, c in ((1.0, 1.0), (2.0, 1.25))]
+    row = throughput.add_ratios([throughput.summarise(setup, runs)])[0]
     assert (row["sps"], row["sps_min"], row["sps_max"]) == (750.0, 500.0, 1000.0)
     assert (row["cpu_sps_min"], row["cpu_sps_max"]) == (800.0, 1000.0)
-    line = bench.spread_line([row])
+    line = training_report.spread_line([row])
     assert "by 100% in the median row" in line and "by 25% in the median row" in line
-    assert "500-1,000" in "\n".join(bench.training_table([row]))
+    table = training_report.training_table([row])
+    assert "min-max over rounds" in table[0] and "500-1,000" in "\n".join(table)
 
 
-def test_env_benchmark_doc_keeps_the_training_section(bench, tmp_path, monkeypatch):
-    doc = tmp_path / "benchmarks.md"
-    section = f"{bench.TRAIN_BEGIN}\nthe training table\n{bench.TRAIN_END}"
+def test_the_budget_line_names_the_quick_overrides(throughput):
+    full = throughput.budget_line(throughput.FULL_BUDGET)
+    quick = throughput.budget_line(throughput.QUICK_BUDGET)
+    assert "PPO 16,384 env steps" in full and "time cap 20 s" in full and "quick" not in full
+    assert quick.endswith("no time cap; quick mode, every model with n_steps=8, "
+                          "learning_starts=32.")
+
+
+def test_training_without_the_agents_extra_says_what_to_install(monkeypatch, capsys):
+    def missing():
+        raise ModuleNotFoundError("No module named 'torch'", name="torch")
+
+    monkeypatch.setattr(bench_cli, "_training_module", missing)
+    assert bench_cli.main(["--training-quick"]) == 2
+    err = capsys.readouterr().err
+    assert "cannot import 'torch'" in err and "pip install -e '.[agents]'" in err
+
+
+# --- the env part of docs/benchmarks.md ---------------------------------------------------
+
+SINGLE = {"hps_sps": 2e5, "hps_us": 5.0, "ratio": 1.6, "cartpole_sps": 1.2e5,
+          "cartpole_us": 8.0, "hps_cpu_us": 5.0, "cartpole_cpu_us": 8.0, "ratio_cpu": 1.6,
+          "floor_us": 2.5, "floor_ratio": 3.2, "wrappers": "<env>"}
+VECTOR = [{"n": 4096, "threads": 2, "env_cps": 1.7e6, "step_ms": 2.3, "cpu_ns": 1100,
+           "kernel_cps": 2.1e6}]
+
+
+def test_env_benchmark_doc_keeps_the_training_section(tmp_path, monkeypatch, capsys):
+    """``hps-gym bench`` rewrites docs/benchmarks.md under its root, the training section kept."""
+    doc = tmp_path / "docs" / "benchmarks.md"
+    doc.parent.mkdir()
+    section = f"{TRAIN_BEGIN}\nthe training table\n{TRAIN_END}"
     doc.write_text(f"# Benchmarks\n\nold env figures\n\n{section}\n")
-    monkeypatch.setattr(bench, "DOC", doc)
-    single = {"hps_sps": 2e5, "hps_us": 5.0, "ratio": 1.6, "cartpole_sps": 1.2e5,
-              "cartpole_us": 8.0, "hps_cpu_us": 5.0, "cartpole_cpu_us": 8.0, "ratio_cpu": 1.6,
-              "floor_us": 2.5, "floor_ratio": 3.2, "wrappers": "<env>",
-              "physics_us": {"sine": 0.9}}
-    vector = [{"n": 4096, "threads": 2, "env_cps": 1.7e6, "step_ms": 2.3, "cpu_ns": 1100,
-               "kernel_cps": 2.1e6}]
-    meta = {"date": "today", "cpu": "cpu", "cores": 2, "versions": "v", "load_before": "0",
-            "load_after": "0", "reading": "new reading"}
-    bench.write_doc(single, vector, ([1.0], [1.0]), meta)
+    monkeypatch.setattr(bench_cli, "bench_first_step", lambda n: ([1.0] * n, [0.5] * n))
+    monkeypatch.setattr(bench_cli, "bench_single", lambda rounds, n: dict(SINGLE))
+    monkeypatch.setattr(bench_cli, "bench_physics_one_car", lambda steps: {"sine": 0.9})
+    monkeypatch.setattr(bench_cli, "bench_vector", lambda sizes, steps, on_row: VECTOR)
+    assert bench_cli.main(["--sizes", "4096"], prog="python scripts/benchmark.py",
+                          root=tmp_path) == 0
     text = doc.read_text()
-    assert "old env figures" not in text and "new reading" in text
+    assert "old env figures" not in text and report.READING.strip() in text
+    assert text.startswith("# Benchmarks\n\nGenerated by `python scripts/benchmark.py` on ")
     assert text.count(section) == 1
-    assert bench.splice_training("# Doc\n", section) == f"# Doc\n\n{section}\n"
+    assert f"wrote {doc}" in capsys.readouterr().out
+    assert markdown.splice_training("# Doc\n", section) == f"# Doc\n\n{section}\n"
+
+
+def test_quick_and_no_write_leave_the_doc_alone(tmp_path, monkeypatch):
+    monkeypatch.setattr(bench_cli, "bench_first_step", lambda n: ([1.0] * n, [0.5] * n))
+    monkeypatch.setattr(bench_cli, "bench_single", lambda rounds, n: dict(SINGLE))
+    monkeypatch.setattr(bench_cli, "bench_physics_one_car", lambda steps: {"sine": 0.9})
+    monkeypatch.setattr(bench_cli, "bench_vector", lambda sizes, steps, on_row: VECTOR)
+    for flag in ("--quick", "--no-write"):
+        assert bench_cli.main([flag], root=tmp_path) == 0
+    assert not (tmp_path / "docs").exists()

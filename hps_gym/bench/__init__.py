@@ -2,7 +2,8 @@
 
 Measuring and writing are kept apart: the measuring modules return numbers and
 print nothing; :mod:`~hps_gym.bench.report` turns those numbers into the text of
-``docs/benchmarks.md`` and ``docs/benchmarks-plants.md``.
+``docs/benchmarks.md`` and ``docs/benchmarks-plants.md``; :mod:`~hps_gym.bench.cli`
+is the ``hps-gym bench`` command that runs them, prints progress and writes files.
 
 * :mod:`~hps_gym.bench.machine` - the machine and package versions a figure is measured on;
 * :mod:`~hps_gym.bench.timing` - the timed step loop of one env;
@@ -18,10 +19,11 @@ print nothing; :mod:`~hps_gym.bench.report` turns those numbers into the text of
 * :mod:`~hps_gym.bench.training_report` - the Markdown of the training section.
 
 The training throughput (SB3's learn loop, ``hps-gym bench --training``) needs the
-agents extra and lives in ``hps_gym_agents.throughput``; this package never imports it.
+agents extra and is measured by ``hps_gym_agents.throughput``, which ``cli`` imports
+by name only for ``--training``; this package only renders its rows.
 """
 
 from __future__ import annotations
 
-__all__ = ["kernel", "machine", "markdown", "plants", "report", "single", "startup", "timing",
-           "training_report", "vector"]
+__all__ = ["cli", "kernel", "machine", "markdown", "plants", "report", "single", "startup",
+           "timing", "training_report", "vector"]
