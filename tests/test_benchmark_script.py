@@ -22,6 +22,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.mark.parametrize("script, words", [
     ("benchmark.py", "--training-quick"),
+    ("kernel_timing.py", "JSON"),
+    ("integrator_accuracy.py", "--out"),
 ])
 def test_script_help(script, words):
     res = subprocess.run([sys.executable, str(ROOT / "scripts" / script), "--help"],

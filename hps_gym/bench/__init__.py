@@ -16,7 +16,10 @@ is the ``hps-gym bench`` command that runs them, prints progress and writes file
 * :mod:`~hps_gym.bench.markdown` - the Markdown table writer and the marked
   training section of ``docs/benchmarks.md``;
 * :mod:`~hps_gym.bench.report` - the Markdown of the benchmark documents;
-* :mod:`~hps_gym.bench.training_report` - the Markdown of the training section.
+* :mod:`~hps_gym.bench.training_report` - the Markdown of the training section;
+* :mod:`~hps_gym.bench.integrator` - accuracy and cost of the RK4 kernel
+  (``docs/integrator.md``);
+* :mod:`~hps_gym.bench.kernel_timing` - one line of JSON comparing two checkouts.
 
 The training throughput (SB3's learn loop, ``hps-gym bench --training``) needs the
 agents extra and is measured by ``hps_gym_agents.throughput``, which ``cli`` imports
@@ -25,5 +28,5 @@ by name only for ``--training``; this package only renders its rows.
 
 from __future__ import annotations
 
-__all__ = ["cli", "kernel", "machine", "markdown", "plants", "report", "single", "startup",
-           "timing", "training_report", "vector"]
+__all__ = ["cli", "integrator", "kernel", "kernel_timing", "machine", "markdown", "plants",
+           "report", "single", "startup", "timing", "training_report", "vector"]
