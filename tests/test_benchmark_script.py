@@ -22,6 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.mark.parametrize("script, words", [
     ("benchmark.py", "--training-quick"),
+    ("field_sweep.py", "--quick"),
     ("kernel_timing.py", "JSON"),
     ("integrator_accuracy.py", "--out"),
 ])
