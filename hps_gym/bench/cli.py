@@ -61,6 +61,7 @@ TRAINING_MODULE = "hps_gym_agents.throughput"
 
 
 def _parser(prog: str) -> argparse.ArgumentParser:
+    """The options of the command (``prog`` names it in the usage line)."""
     parser = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="short run, no doc written")
     parser.add_argument("--no-write", action="store_true", help="do not write the doc")

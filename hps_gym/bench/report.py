@@ -19,6 +19,7 @@ PLANT_TARGET = 1.3
 
 
 def _ok(cond: bool) -> str:
+    """A target's verdict cell."""
     return "met" if cond else "**not met**"
 
 

@@ -59,13 +59,16 @@ def make_floor_env() -> Any:
     call = kernel  # the dispatcher, as the env calls its kernel
 
     class ApiFloorEnv(gym.Env):
+        """HPSQuarterCar-v0's spaces and step API around no physics."""
+
         observation_space, action_space = obs_space, act_space
 
-        def reset(self, *, seed=None, options=None):
+        def reset(self, *, seed: int | None = None, options: dict | None = None
+                  ) -> tuple[np.ndarray, dict]:
             super().reset(seed=seed)
             return np.zeros(obs_space.shape, dtype=np.float32), {}
 
-        def step(self, action):
+        def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
             a = action.item()
             if a - a != 0.0:
                 raise ValueError(f"action={action!r} is not finite")

@@ -25,6 +25,7 @@ __all__ = ["TRAINING_HOW", "peer_table", "spread_line", "training_reading",
 
 
 def _rate(x: float) -> str:
+    """Steps per second with thousands separators, e.g. ``12,345``."""
     return f"{x:,.0f}"
 
 
