@@ -6,7 +6,9 @@
 #   - the committed ceiling results load from site-packages, equal to the repository's file;
 #   - a training config and a search space load by name, equal to the repository's files;
 #   - the shipped agent loads; `hps-gym evaluate --quick` runs every controller and the agent;
-#   - `hps-gym train --config td3` (by name) trains a few hundred steps.
+#   - `hps-gym train --config td3` (by name) trains a few hundred steps;
+#   - beside another package named `agents` (a stand-in put into the venv before the wheel):
+#     that package is left as it was, and the wheel's RECORD holds no `agents/` path.
 #
 #   .ci/wheel_check.sh            # about 2-3 minutes (torch comes from the pinned wheel)
 set -euo pipefail
@@ -31,25 +33,43 @@ log "building the wheel"
 python3 -m venv "$work/venv"
 quiet "$work/venv/bin/pip" wheel -q --no-deps -w "$work/dist" "$work/src"
 wheel="$(ls "$work"/dist/hps_gym-*.whl)"
-log "installing $(basename "$wheel") into $work/venv"
+# Another distribution's top-level `agents` (the name of the OpenAI Agents SDK), installed
+# first: installing hps-gym must leave it alone.
+site="$("$work/venv/bin/python" -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")"
+mkdir "$site/agents"
+echo 'MARKER = "someone else"' >"$site/agents/__init__.py"
+log "installing $(basename "$wheel") into $work/venv (beside another agents package)"
 quiet "$work/venv/bin/pip" install -q -c "$repo/constraints.txt" "${wheel}[agents,plots]"
 rm -rf "$work/src"
 
 cd "$work"
 export NUMBA_NUM_THREADS="${NUMBA_NUM_THREADS:-1}"
-"$work/venv/bin/python" - "$repo" <<'PY'
+"$work/venv/bin/python" - "$repo" "$wheel" <<'PY'
 import sys
+import zipfile
+from importlib import metadata
 from pathlib import Path
 
-repo = Path(sys.argv[1]).resolve()
+repo, wheel = Path(sys.argv[1]).resolve(), Path(sys.argv[2])
 import agents
 import hps_gym
-from agents.config import config_names, load_config
-from agents.pretrained import available
-from agents.tune import load_search
+import hps_gym_agents
 from hps_gym import controllers
+from hps_gym_agents.config import config_names, load_config
+from hps_gym_agents.pretrained import available
+from hps_gym_agents.tune import load_search
 
-for module in (hps_gym, agents):
+assert getattr(agents, "MARKER", None) == "someone else", f"agents overwritten: {agents.__file__}"
+with zipfile.ZipFile(wheel) as zf:
+    record = next(n for n in zf.namelist() if n.endswith(".dist-info/RECORD"))
+    paths = [line.split(",")[0] for line in zf.read(record).decode().splitlines() if line]
+assert not [p for p in paths if p.split("/")[0] == "agents"], "the wheel's RECORD has agents/"
+installed = [p.as_posix() for p in metadata.distribution("hps-gym").files or []]
+assert installed and not [p for p in installed if p.split("/")[0] == "agents"], installed
+tops = sorted({p.split("/")[0] for p in paths} - {record.split("/")[0]})
+print(f"wheel_check: another agents package kept ({agents.__file__}); the wheel's top-level "
+      f"packages: {tops}", file=sys.stderr)
+for module in (hps_gym, hps_gym_agents):
     where = Path(module.__file__).resolve()
     assert repo not in where.parents, f"{module.__name__} imported from the clone: {where}"
 gains_file = Path(str(controllers.GAINS_PATH)).resolve()

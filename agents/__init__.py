@@ -1,8 +1,9 @@
 """Stable-Baselines3 glue for hps-gym (SB3 imports live here, never in ``hps_gym``).
 
-Installed under two names, ``agents`` and ``hps_gym_agents`` (the one to import
-when another package named ``agents`` is installed; docs/agents.md). Public names
-are imported lazily, so the import is cheap (no torch, no SB3):
+Installed as ``hps_gym_agents``; in a checkout, the repository root on ``sys.path``
+also imports this folder as ``agents`` (docs/agents.md). The modules import each
+other relatively, so either name is a complete copy. Public names are imported
+lazily, so the import is cheap (no torch, no SB3):
 
 * :func:`load_pretrained` - a shipped agent with SB3's ``predict`` (numpy only);
   :func:`load` - the same from a path (an exported folder or a training run folder);

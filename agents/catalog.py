@@ -7,12 +7,11 @@ by name, so ``hps_gym`` stays free of SB3 and of the name ``agents``.
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 
 import yaml
 
-from .config import CONFIG_PACKAGE
+from .config import ConfigError, config_root
 from .pretrained import PRETRAINED_DIR, available
 
 
@@ -58,9 +57,11 @@ def entries() -> dict[str, list[tuple[str, str]]]:
     """Sections of ``hps-gym list``: the shipped agents and the training configs."""
     agents = [(name, _agent_line(name)) for name in available()]
     configs: list[tuple[str, str]] = []
-    root = resources.files(CONFIG_PACKAGE)
-    if isinstance(root, Path):
-        for path in sorted(root.rglob("*.y*ml")):
-            rel = "configs/" + path.relative_to(root).as_posix()
-            configs.append((rel, _config_line(path, rel)))
+    try:
+        root = config_root()
+    except ConfigError:  # a zipped install: no config files to list
+        return {"shipped agents": agents, "configs": configs}
+    for path in sorted(root.rglob("*.y*ml")):
+        rel = "configs/" + path.relative_to(root).as_posix()
+        configs.append((rel, _config_line(path, rel)))
     return {"shipped agents": agents, "configs": configs}

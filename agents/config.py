@@ -24,7 +24,8 @@ the top-level keys here, ``env_kwargs`` by the env's own validation
 
 A config is given by path or by name: a bare name (``"ppo"``, ``"search/ppo"``)
 is a file shipped in the repository's ``configs/`` folder, installed as the
-package ``agents.configs`` (:func:`config_path`, :func:`config_names`).
+package ``hps_gym_agents.configs`` (:func:`config_root`, :func:`config_path`,
+:func:`config_names`).
 
 Command-line overrides (``--set key=value``) address one key with a dotted path
 (``hyperparameters.learning_rate=1.0e-4``, ``env_kwargs.reward.tire_load=0.5``);
@@ -57,6 +58,7 @@ __all__ = [
     "apply_override",
     "config_names",
     "config_path",
+    "config_root",
     "load_config",
     "parse_override",
 ]
@@ -210,15 +212,29 @@ def coerce_numbers(value: Any) -> Any:
     return value
 
 
-CONFIG_PACKAGE = f"{__package__}.configs"
-"""The package of the shipped config files (the repository's ``configs/``, see setup.py):
-``agents.configs`` or ``hps_gym_agents.configs``, whichever name this package has."""
+INSTALLED_NAME = "hps_gym_agents"
+"""The import name of the ``agents/`` folder in an install (wheel or editable, setup.py)."""
+
+CONFIG_PACKAGE = f"{INSTALLED_NAME}.configs"
+"""The package of the shipped config files (the repository's ``configs/``) in an install."""
 
 CONFIG_SUFFIXES = (".yml", ".yaml")
 """Suffixes that mark a ``--config`` value as a file path rather than a name."""
 
 
-def _config_root() -> Path:
+def config_root() -> Path:
+    """The folder of the shipped config files (the repository's ``configs/``).
+
+    Imported as ``hps_gym_agents`` (an install), it is the package
+    :data:`CONFIG_PACKAGE`, found with :mod:`importlib.resources`; imported as
+    ``agents`` from a checkout, it is the folder ``configs/`` beside ``agents/`` at
+    the repository root.
+
+    Raises:
+        ConfigError: the install is zipped (the files cannot be listed).
+    """
+    if __package__.partition(".")[0] != INSTALLED_NAME:
+        return Path(__file__).resolve().parents[1] / "configs"
     root = resources.files(CONFIG_PACKAGE)
     if not isinstance(root, Path):
         raise ConfigError(f"{CONFIG_PACKAGE} is not installed as files ({root!r}); config "
@@ -235,7 +251,7 @@ def config_names(folder: str = "") -> list[str]:
     Returns:
         The file stems, sorted (``["ppo", "sac", "td3"]``).
     """
-    root = _config_root() / folder
+    root = config_root() / folder
     return sorted(p.stem for p in root.glob("*.yml")) if root.is_dir() else []
 
 
@@ -265,7 +281,7 @@ def config_path(config: str | Path, folder: str = "") -> Path:
                               f"by name: {config_names(folder)}")
         return path
     name = f"{folder}/{config}" if folder else str(config)
-    file = _config_root() / f"{name}.yml"
+    file = config_root() / f"{name}.yml"
     if not file.is_file():
         parent = name.rpartition("/")[0]
         raise ConfigError(f"unknown config name {str(config)!r}; available: "

@@ -1,5 +1,5 @@
-"""The agents' YAML hyperparameter files, installed as the package ``agents.configs``.
+"""The agents' YAML hyperparameter files, installed as the package ``hps_gym_agents.configs``.
 
-Read them by name with :func:`agents.config.config_path` (``"ppo"`` ->
+Read them by name with :func:`hps_gym_agents.config.config_path` (``"ppo"`` ->
 ``ppo.yml``, ``"search/ppo"`` -> ``search/ppo.yml``); see ``setup.py``.
 """

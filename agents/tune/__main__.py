@@ -1,4 +1,4 @@
-"""``python -m agents.tune``: the same as ``hps-gym tune``."""
+"""``python -m hps_gym_agents.tune`` (``agents.tune`` in a checkout): ``hps-gym tune``."""
 
 import sys
 

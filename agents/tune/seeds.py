@@ -105,9 +105,10 @@ def report(study: Any, out: str | Path, quick: bool = False, controllers: str | 
     Returns:
         The path of ``OUT/evaluation.md``.
     """
-    from agents.pretrained import load
     from hps_gym.analysis import evaluate as ev
     from hps_gym.analysis.rollout import Policy
+
+    from ..pretrained import load
 
     runs = seed_runs(study)
     if not runs:
