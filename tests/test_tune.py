@@ -14,6 +14,7 @@ import sys
 import textwrap
 import time
 import uuid
+import warnings
 from datetime import datetime
 from pathlib import Path
 
@@ -315,3 +316,36 @@ def test_multiseed_runs_each_seed_once_and_reports(tmp_path, search_file):
                            cwd=tmp_path, env=_env(), capture_output=True, text=True, timeout=60)
     assert again.returncode == 0, again.stderr[-2000:]
     assert len(optuna.load_study(study_name=name, storage=url).get_trials()) == 2
+
+
+# study.ask() stands in for a worker's Study.optimize, which Optuna warns about with heartbeats.
+@pytest.mark.filterwarnings("ignore:Heartbeat of storage is supposed:UserWarning")
+def test_fail_stale_trials_queues_a_dead_workers_seed_again(tmp_path):
+    """A RUNNING seed trial whose heartbeat went stale is failed and queued again (the
+    storage's retry callback), through Optuna's public API and without a warning."""
+    from agents.tune.seeds import fail_stale_trials
+
+    url = f"sqlite:///{tmp_path / 'stale.db'}"
+    storage = tune.make_storage(url, heartbeat=1, grace=1, max_retry=1)
+    name = _study_name("stale")
+    study = optuna.create_study(study_name=name, storage=storage)
+    study.enqueue_trial({}, user_attrs={"seed": 7})
+    trial = study.ask()  # a worker takes the seed, beats once, then dies
+    trial_id = storage.get_trial_id_from_study_id_trial_number(
+        storage.get_study_id_from_name(name), trial.number)
+    storage.record_heartbeat(trial_id)
+    fail_stale_trials(study)
+    assert study.get_trials()[0].state == TrialState.RUNNING  # still within its grace period
+    time.sleep(2.5)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        fail_stale_trials(study)
+    assert not caught, [str(w.message) for w in caught]
+    first, retry = study.get_trials()
+    assert first.state == TrialState.FAIL
+    assert retry.state == TrialState.WAITING and retry.user_attrs == {"seed": 7}
+    without = optuna.create_study(study_name=_study_name("no-heartbeat"),
+                                  storage=tune.make_storage(url, heartbeat=None))
+    without.ask()
+    fail_stale_trials(without)  # no heartbeats: nothing is stale
+    assert without.get_trials()[0].state == TrialState.RUNNING

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 import time
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -149,15 +150,23 @@ def queue_seeds(study: Any, seeds: list[int]) -> list[int]:
 
 
 def fail_stale_trials(study: Any) -> None:
-    import warnings
+    """Fail the study's RUNNING trials whose heartbeat went stale, and run their callback.
 
+    The storage's stale-trial callback (:func:`~agents.tune.storage.retry_callback`)
+    queues each one again, so a dead worker's seed is taken by this worker now rather
+    than after its next trial. Without heartbeats (a storage made with
+    ``heartbeat=None``) nothing is failed.
+
+    Args:
+        study: The seeds study.
+    """
     import optuna
-    from optuna.storages._heartbeat import is_heartbeat_enabled
 
-    if is_heartbeat_enabled(study._storage):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            optuna.storages.fail_stale_trials(study)
+    with warnings.catch_warnings():
+        # Optuna marks fail_stale_trials (its heartbeat feature) experimental: every call
+        # warns ExperimentalWarning, which says nothing about this study.
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        optuna.storages.fail_stale_trials(study)
 
 
 def has_waiting(study: Any) -> bool:
