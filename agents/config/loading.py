@@ -1,0 +1,44 @@
+"""Loading a config: a file (by path or name) or data, then overrides, then validation."""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from .files import config_path, read_yaml
+from .overrides import apply_override, parse_override
+from .schema import ConfigError, TrainConfig
+from .validate import validate
+
+
+def load_config(path: str | Path | None = None, overrides: list[str] | tuple[str, ...] = (),
+                data: Mapping[str, Any] | None = None, **changes: Any) -> TrainConfig:
+    """Load, override and validate a training config.
+
+    Args:
+        path: A YAML file keyed by env id, or the name of a shipped config
+            (``"ppo"``: see :func:`~agents.config.files.config_path`); None with
+            ``data``.
+        overrides: ``key=value`` strings (dotted keys), applied in order.
+        data: The env id entry as a mapping (instead of a file).
+        **changes: Top-level keys to set last (e.g. ``seed=3``).
+
+    Returns:
+        The validated config.
+
+    Raises:
+        ConfigError: an unknown key (named) or an invalid value.
+    """
+    if data is None:
+        if path is None:
+            raise ConfigError("give a config file or data")
+        data = read_yaml(config_path(path))
+    entry = copy.deepcopy(dict(data))
+    for text in overrides:
+        apply_override(entry, *parse_override(text))
+    for key, value in changes.items():
+        if value is not None:
+            apply_override(entry, [key], value)
+    return validate(entry)

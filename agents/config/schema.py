@@ -1,0 +1,100 @@
+"""What a training config is: the :class:`TrainConfig` dataclass and its one error.
+
+A :class:`TrainConfig` is one env id entry of a config file, resolved: every field
+holds plain data. :func:`~agents.config.validate.validate` builds it, checks and
+completes each field, and is the only code that sets them; the training code
+reads them. :class:`ConfigError` is the error of every part of the config (files,
+overrides, validation), its message naming the offending key.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+ENV_ID = "HPSQuarterCar-v0"
+"""The env id the configs are keyed by."""
+
+ALGOS: dict[str, str] = {"ppo": "PPO", "a2c": "A2C", "sac": "SAC", "td3": "TD3", "ddpg": "DDPG"}
+"""Supported algorithms: config name -> stable_baselines3 class name."""
+
+ON_POLICY = ("ppo", "a2c")
+"""The algorithms of :data:`ALGOS` that collect rollouts rather than a replay buffer."""
+
+VEC_ENVS = ("batched", "dummy")
+"""Values of ``vec_env`` (:attr:`TrainConfig.vec_env`)."""
+
+
+class ConfigError(ValueError):
+    """An invalid training config: the message names the offending key."""
+
+
+@dataclass
+class TrainConfig:
+    """A resolved training configuration (one env id entry of a config file)."""
+
+    algo: str
+    """Algorithm name, one of :data:`ALGOS`."""
+    n_timesteps: int = 1_000_000
+    """Total environment steps (summed over the parallel envs)."""
+    n_envs: int = 16
+    """Number of parallel cars (split evenly over ``env_variants``)."""
+    vec_env: str = "batched"
+    """``"batched"``: the native vector env through ``agents.vec_adapter`` (falls back
+    to ``"dummy"`` when the adapter is missing); ``"dummy"``: SB3 DummyVecEnv."""
+    normalize: Any = True
+    """``true``/``false`` or a mapping of VecNormalize keywords (:data:`NORMALIZE_KEYS`)."""
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    """Keywords of ``gym.make("HPSQuarterCar-v0", ...)`` common to every env."""
+    env_variants: list[dict[str, Any]] = field(default_factory=list)
+    """Optional list of env keyword sets (e.g. axle and load) merged over ``env_kwargs``;
+    the parallel envs are split evenly between them. Empty: one variant."""
+    frame_stack: int = 1
+    """Observation history: the policy sees the last ``frame_stack`` observations side
+    by side (SB3's VecFrameStack, oldest first; zeros before the episode's first step);
+    the exported policy stacks them itself. 1 = the current observation only."""
+    randomize: dict[str, Any] = field(default_factory=dict)
+    """Domain randomisation (:data:`RANDOMIZE_KEYS`): ``n_plants`` plants drawn once per
+    run (seed ``randomize.seed``, default the run's seed) from the given distributions,
+    each an env variant with ``n_envs / n_plants`` cars. Empty: off. Excludes
+    ``env_variants``."""
+    policy: str = "MlpPolicy"
+    """SB3 policy name (only ``MlpPolicy``: the observation is a flat Box)."""
+    policy_kwargs: dict[str, Any] = field(default_factory=dict)
+    """Policy keywords (:data:`POLICY_KWARGS`); ``activation_fn`` by name."""
+    hyperparameters: dict[str, Any] = field(default_factory=dict)
+    """Keywords of the SB3 algorithm's constructor."""
+    eval: dict[str, Any] = field(default_factory=dict)
+    """Evaluation during training (:data:`EVAL_KEYS`): ``freq`` [steps], episodes per
+    validation scenario, ``deterministic``, and ``scenarios`` (``"validation"``, the
+    set in :mod:`agents.callbacks`, disjoint from the evaluation suite)."""
+    checkpoint_freq: int = 200_000
+    """Steps between checkpoints (the last one is kept, for ``--resume``)."""
+    seed: int = 0
+    """Seed of the run (env resets, network init, SB3)."""
+    torch_threads: int = 1
+    """``torch.set_num_threads`` of the training process."""
+    verbose: int = 0
+    """SB3 verbosity."""
+    progress_bar: Any = "auto"
+    """``"auto"`` (on for runs of >= 100k steps on a terminal), ``true`` or ``false``."""
+
+    @property
+    def algo_class_name(self) -> str:
+        """The stable_baselines3 class name of ``algo``."""
+        return ALGOS[self.algo]
+
+    @property
+    def on_policy(self) -> bool:
+        """Whether the algorithm collects rollouts (PPO, A2C) rather than a replay buffer."""
+        return self.algo in ON_POLICY
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data, as written to the run folder's ``config.yml``."""
+        return copy.deepcopy(dataclasses.asdict(self))
+
+    def to_file_dict(self) -> dict[str, Any]:
+        """The config as a file keyed by env id (loadable by :func:`load_config`)."""
+        return {ENV_ID: self.to_dict()}

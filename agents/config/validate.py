@@ -1,0 +1,111 @@
+"""Validation of one env id entry into a :class:`~agents.config.schema.TrainConfig`.
+
+Every unknown key is an error that names it, at any depth: the top-level keys
+and ``normalize`` / ``eval`` here, the variants and ``randomize`` in
+:mod:`~agents.config.variants`, ``env_kwargs`` by the env's own validation
+(:class:`hps_gym.envs.config.EnvConfig`), ``hyperparameters`` and
+``policy_kwargs`` against the SB3 constructors' signatures
+(:mod:`~agents.config.sb3_kwargs`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any
+
+from .sb3_kwargs import check_hyper, check_policy_kwargs
+from .schema import ALGOS, VEC_ENVS, ConfigError, TrainConfig
+from .values import integer, mapping
+from .variants import check_env_kwargs, check_randomize, check_variants
+
+NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma", "epsilon")
+"""Keys of a ``normalize`` mapping (VecNormalize keywords)."""
+
+EVAL_KEYS = ("freq", "n_episodes_per_scenario", "deterministic", "scenarios")
+"""Keys of ``eval`` (:attr:`~agents.config.schema.TrainConfig.eval`)."""
+
+EVAL_SCENARIOS = ("validation", "validation_small", "suite")
+"""Validation sets (:func:`agents.callbacks.validation_scenarios`)."""
+
+
+def validate(entry: Mapping[str, Any]) -> TrainConfig:
+    """Validate one env id entry and return the :class:`TrainConfig`.
+
+    Args:
+        entry: The entry's keys (plain data, as read from a file and overridden).
+
+    Returns:
+        The config, every field checked and completed with its defaults.
+
+    Raises:
+        ConfigError: naming the first bad key.
+    """
+    entry = dict(entry)
+    names = [f.name for f in dataclasses.fields(TrainConfig)]
+    unknown = sorted(set(entry) - set(names))
+    if unknown:
+        raise ConfigError(f"unknown config key(s) {unknown}; valid: {sorted(names)}")
+    if "algo" not in entry:
+        raise ConfigError(f"missing key 'algo' (one of {sorted(ALGOS)})")
+    algo = str(entry["algo"]).lower()
+    if algo not in ALGOS:
+        raise ConfigError(f"algo={entry['algo']!r} is not one of {sorted(ALGOS)}")
+    cfg = TrainConfig(algo=algo, **{k: v for k, v in entry.items() if k != "algo"})
+    cfg.n_timesteps = integer("n_timesteps", cfg.n_timesteps, 1)
+    cfg.n_envs = integer("n_envs", cfg.n_envs, 1)
+    cfg.checkpoint_freq = integer("checkpoint_freq", cfg.checkpoint_freq, 1)
+    cfg.seed = integer("seed", cfg.seed, 0)
+    cfg.torch_threads = integer("torch_threads", cfg.torch_threads, 1)
+    cfg.frame_stack = integer("frame_stack", cfg.frame_stack, 1)
+    cfg.verbose = integer("verbose", cfg.verbose, 0)
+    if cfg.vec_env not in VEC_ENVS:
+        raise ConfigError(f"vec_env={cfg.vec_env!r} is not one of {list(VEC_ENVS)}")
+    if cfg.progress_bar not in ("auto", True, False):
+        raise ConfigError(f"progress_bar={cfg.progress_bar!r} must be auto, true or false")
+    if cfg.policy != "MlpPolicy":
+        raise ConfigError(f"policy={cfg.policy!r}: only 'MlpPolicy' (flat Box observations)")
+    cfg.normalize = _check_normalize(cfg.normalize)
+    cfg.env_kwargs = mapping("env_kwargs", cfg.env_kwargs)
+    cfg.env_variants = check_variants(cfg.env_variants, cfg.n_envs)
+    cfg.randomize = check_randomize(cfg.randomize, cfg)
+    check_env_kwargs(cfg)
+    cfg.eval = _check_eval(mapping("eval", cfg.eval))
+    cfg.policy_kwargs = check_policy_kwargs(algo, mapping("policy_kwargs", cfg.policy_kwargs))
+    cfg.hyperparameters = check_hyper(algo, mapping("hyperparameters", cfg.hyperparameters))
+    return cfg
+
+
+def _check_normalize(value: Any) -> dict[str, Any] | bool:
+    if isinstance(value, bool):
+        return value
+    spec = mapping("normalize", value)
+    unknown = sorted(set(spec) - set(NORMALIZE_KEYS))
+    if unknown:
+        raise ConfigError(f"unknown normalize key(s) {unknown}; valid: {list(NORMALIZE_KEYS)}")
+    for k in ("norm_obs", "norm_reward"):
+        if k in spec and not isinstance(spec[k], bool):
+            raise ConfigError(f"normalize.{k}={spec[k]!r} must be true or false")
+    for k in ("clip_obs", "clip_reward", "gamma", "epsilon"):
+        if k in spec and (isinstance(spec[k], bool) or not isinstance(spec[k], (int, float))
+                          or not spec[k] > 0):
+            raise ConfigError(f"normalize.{k}={spec[k]!r} must be a positive number")
+    return spec
+
+
+def _check_eval(spec: dict[str, Any]) -> dict[str, Any]:
+    unknown = sorted(set(spec) - set(EVAL_KEYS))
+    if unknown:
+        raise ConfigError(f"unknown eval key(s) {unknown}; valid: {list(EVAL_KEYS)}")
+    out = {"freq": 100_000, "n_episodes_per_scenario": 1, "deterministic": True,
+           "scenarios": "validation"}
+    out.update(spec)
+    out["freq"] = integer("eval.freq", out["freq"], 0)
+    out["n_episodes_per_scenario"] = integer("eval.n_episodes_per_scenario",
+                                             out["n_episodes_per_scenario"], 1)
+    if not isinstance(out["deterministic"], bool):
+        raise ConfigError(f"eval.deterministic={out['deterministic']!r} must be true or false")
+    if out["scenarios"] not in EVAL_SCENARIOS:
+        raise ConfigError(f"eval.scenarios={out['scenarios']!r} is not one of "
+                          f"{list(EVAL_SCENARIOS)}")
+    return out
