@@ -138,7 +138,9 @@ def optimal_schedule(env_kwargs: Mapping[str, Any], road: Any, seed: int = 0,
                      laws: Sequence[str] = (),
                      extra_starts: Mapping[str, np.ndarray] | None = None,
                      smoothing: Smoothing | None = None,
-                     ipopt_options: Mapping[str, Any] | None = None) -> OptimalResult:
+                     ipopt_options: Mapping[str, Any] | None = None,
+                     compiled: bool = False, solve_from: Sequence[str] | None = None
+                     ) -> OptimalResult:
     """The best valve schedule found for one episode (the semi-active ceiling).
 
     Args:
@@ -153,6 +155,10 @@ def optimal_schedule(env_kwargs: Mapping[str, Any], road: Any, seed: int = 0,
             commands a closed-loop controller played on this episode.
         smoothing: Widths of the smoothed model (default :class:`Smoothing`).
         ipopt_options: Extra IPOPT options (CasADi ``nlpsol`` names).
+        compiled: Solve with the NLP compiled to C (:mod:`hps_gym.optimal.codegen`; the same
+            results, faster, after a one-time compile per structure and machine).
+        solve_from: Optimise only from these starts (None: from every start); the others
+            are still candidates with their exact returns.
 
     Returns:
         The :class:`OptimalResult`; its return is at least every start's return.
@@ -162,13 +168,16 @@ def optimal_schedule(env_kwargs: Mapping[str, Any], road: Any, seed: int = 0,
     model = StepModel(scenario, smoothing)
     problem = ShootingProblem(model, scenario.n_steps,
                               state_scale([r.states for r in starts.values()]),
-                              dict(ipopt_options or {}))
+                              dict(ipopt_options or {}), compiled=compiled)
     x0 = starts["passive"].states[0]
     p = problem.params(x0, 0.0, [scenario.road_window(k) for k in range(scenario.n_steps)],
                        (scenario.inv_a_ref, scenario.inv_f_ref))
     reports: list[StartReport] = []
     candidates: list[tuple[float, str, float, Rollout]] = []
     for name, start in starts.items():
+        candidates.append((start.episode_return, name, float("nan"), start))
+        if solve_from is not None and name not in solve_from:
+            continue
         sol = problem.solve(problem.pack(start.states, start.actions), p, x0)
         replay = rollout(scenario, sol.actions)
         reports.append(StartReport(name, start.episode_return, sol.objective,
@@ -176,7 +185,6 @@ def optimal_schedule(env_kwargs: Mapping[str, Any], road: Any, seed: int = 0,
                                    sol.wall_time))
         candidates.append((replay.episode_return, f"optimised from {name}", sol.objective,
                            replay))
-        candidates.append((start.episode_return, name, float("nan"), start))
     best = max(candidates, key=lambda c: c[0])
     return OptimalResult(actions=best[3].actions, episode_return=best[0], source=best[1],
                          model_objective=best[2], starts=reports, best_constant_action=a_best,

@@ -75,8 +75,22 @@ def _smooth_clip(ca: Any, y: Any, m: float, w: float) -> Any:
     return y - _softplus(ca, y - m, w) + _softplus(ca, -y - m, w)
 
 
+THETA_HEAD: tuple[str, ...] = ("h", "alpha", "max_da", "log_r", "w_comfort", "w_travel",
+                                "w_tire_load", "w_chatter", "onset", "a_center")
+"""The env constants of :attr:`StepModel.theta` after the car's packed parameters (then the
+Wk sections): the RK4 step [s], the valve's lag factor, its rate limit per substep in units
+of A_c, the action's scale ln(d_max/d_min), the four reward weights, the travel onset and
+the area of action 0 [m^2]."""
+
+
 class StepModel:
     """The smoothed control step of one scenario's car and env constants.
+
+    The numbers (the car's packed parameters, the env's constants, the Wk sections) are an
+    input of :attr:`function`, ``theta``, not constants of its expressions: one function,
+    and one compiled copy of it (:mod:`hps_gym.optimal.codegen`), serves every car and
+    payload of a plant. Only the structure is fixed: the substeps, the Wk sections and
+    which limits exist (relief, cavitation, lift-off, rate limit), :attr:`structure`.
 
     Args:
         scenario: The episode (car parameters, env constants, Wk sections).
@@ -87,27 +101,47 @@ class StepModel:
         self.ca = casadi()
         self.sc = scenario
         self.sm = smoothing or Smoothing()
-        self.p = scenario.pv
         c = scenario.cfg
-        self.h = float(c[env_core.Cfg.H])
         self.nsub = int(c[env_core.Cfg.NSUB])
-        self.alpha = float(c[env_core.Cfg.ALPHA])
-        self.max_da = float(c[env_core.Cfg.MAXDA]) / scenario.a_center
-        self.log_r = float(c[env_core.Cfg.LOGR])
-        self.weights = {k: float(c[i]) for k, i in (
-            ("comfort", env_core.Cfg.WC), ("travel", env_core.Cfg.WT),
-            ("tire_load", env_core.Cfg.WTIRE), ("chatter", env_core.Cfg.WCH))}
-        self.onset = float(c[env_core.Cfg.ONSET])
+        self.n_sos = int(scenario.sos.shape[0])
+        pv = np.asarray(scenario.pv, dtype=float)
+        head = {"h": c[env_core.Cfg.H], "alpha": c[env_core.Cfg.ALPHA],
+                "max_da": c[env_core.Cfg.MAXDA] / scenario.a_center,
+                "log_r": c[env_core.Cfg.LOGR], "w_comfort": c[env_core.Cfg.WC],
+                "w_travel": c[env_core.Cfg.WT], "w_tire_load": c[env_core.Cfg.WTIRE],
+                "w_chatter": c[env_core.Cfg.WCH], "onset": c[env_core.Cfg.ONSET],
+                "a_center": scenario.a_center}
+        self.theta = np.concatenate([pv, [float(head[k]) for k in THETA_HEAD],
+                                     np.asarray(scenario.sos, dtype=float).ravel()])
+        """The numbers of this scenario, in :attr:`function`'s ``theta`` layout."""
+        self.structure = (self.nsub, self.n_sos, bool(np.isfinite(pv[ph.FR])),
+                          bool(np.isfinite(pv[ph.PMIN])), bool(np.isfinite(pv[ph.W])),
+                          bool(np.isfinite(head["max_da"])))
+        """What shapes the expressions: substeps, Wk sections, and whether the relief cap,
+        the cavitation cap, lift-off and the valve's rate limit exist."""
+        self.weights = {k: float(head[f"w_{k}"]) for k in ("comfort", "travel", "tire_load",
+                                                          "chatter")}
         self.nx = scenario.n_states
+        self.n_theta = self.theta.size
         self.function = self._build()
+
+    def _split(self, th: Any) -> tuple[Any, dict[str, Any], Any]:
+        """(car parameters, env constants by name, Wk sections (n_sos, 6)) of a symbolic
+        ``theta``."""
+        n = ph.N_PARAMS
+        head = {k: th[n + i] for i, k in enumerate(THETA_HEAD)}
+        o = n + len(THETA_HEAD)
+        sos = [[th[o + 6 * s + j] for j in range(6)] for s in range(self.n_sos)]
+        return th[:n], head, sos
 
     # -- force laws ----------------------------------------------------------------
 
-    def _forces(self, x: Any, v: Any, za: Any, va: Any, area: Any, q: Any, dq: Any
-                ) -> tuple[Any, Any]:
+    def _forces(self, p: Any, a_center: Any, x: Any, v: Any, za: Any, va: Any, area: Any,
+                q: Any, dq: Any) -> tuple[Any, Any]:
         """(F_h on the body, F_t on the axle) [N], smoothed; area in units of A_c."""
-        ca, p, sm = self.ca, self.p, self.sm
-        a1 = area * self.sc.a_center
+        ca, sm = self.ca, self.sm
+        _, _, relief, cavitation, lift_off, _ = self.structure
+        a1 = area * a_center
         vol = p[ph.VS] + p[ph.AB] * x
         lv = ca.log(ca.fmax(vol, p[ph.VMIN]))
         ratio = ca.exp(p[ph.NPOLY] * (p[ph.LVS] - lv))
@@ -118,9 +152,9 @@ class StepModel:
         inv = s * inv_reb + (1.0 - s) * inv_comp
         f = p[ph.KD] * v * ca.sqrt(v * v + sm.velocity ** 2) * inv
         fr = p[ph.FR]
-        if np.isfinite(fr):
+        if relief:
             f = _smooth_clip(ca, f, fr, sm.relief * fr)
-        if np.isfinite(p[ph.PMIN]):
+        if cavitation:
             cav = (p[ph.PS] * ratio - p[ph.PMIN]) * p[ph.AANN]
             f = -cav + _softplus(ca, f + cav, sm.cavitation * fr)
         fc = -f - p[ph.CF] * v
@@ -130,74 +164,89 @@ class StepModel:
         fs = p[ph.KS] * (pen_b * _softplus(ca, 1.0 - ratio_cs * v, sm.stop_rate)
                          - pen_r * _softplus(ca, 1.0 + ratio_cs * v, sm.stop_rate))
         ft = p[ph.KT] * (q - za) + p[ph.CT] * (dq - va)
-        if np.isfinite(p[ph.W]):
+        if lift_off:
             w = p[ph.W]
             ft = -w + _softplus(ca, ft + w, sm.lift_off * w)
         return fk + fc + fs, ft
 
-    def _acc(self, s: Any, area: Any, q: Any, dq: Any) -> tuple[Any, Any, Any]:
+    def _acc(self, p: Any, a_center: Any, s: Any, area: Any, q: Any, dq: Any
+             ) -> tuple[Any, Any, Any]:
         zb, za, vb, va = s[0], s[1], s[2], s[3]
-        fh, ft = self._forces(zb - za, vb - va, za, va, area, q, dq)
-        return fh * self.p[ph.IMB], (ft - fh) * self.p[ph.IMA], ft
+        fh, ft = self._forces(p, a_center, zb - za, vb - va, za, va, area, q, dq)
+        return fh * p[ph.IMB], (ft - fh) * p[ph.IMA], ft
 
     # -- the step ------------------------------------------------------------------
 
     def _build(self) -> Any:
         ca, sm = self.ca, self.sm
-        nsub, h, hh = self.nsub, self.h, 0.5 * self.h
+        nsub = self.nsub
+        rate_limit = self.structure[5]
         xs = ca.SX.sym("x", self.nx)
         act = ca.SX.sym("a")
         road = ca.SX.sym("road", 2 * nsub + 1, 2)
         inv = ca.SX.sym("inv", 2)  # 1 / a_ref, 1 / F_ref
+        th = ca.SX.sym("theta", self.n_theta)
+        p, c, sos = self._split(th)
+        h = c["h"]
+        hh = 0.5 * h
+        ac = c["a_center"]
         zb, za, vb, va, area = (xs[i] for i in range(N_PHYS))
         filt = xs[N_PHYS:]
         aw2 = 0.0
-        cmd = ca.exp(act * self.log_r)
+        cmd = ca.exp(act * c["log_r"])
         for j in range(nsub):
-            d = self.alpha * (cmd - area)
-            if np.isfinite(self.max_da):
-                d = _smooth_clip(ca, d, self.max_da, sm.rate_limit * self.max_da)
+            d = c["alpha"] * (cmd - area)
+            if rate_limit:
+                d = _smooth_clip(ca, d, c["max_da"], sm.rate_limit * c["max_da"])
             area = area + d
             q0, q1, q2 = road[2 * j, 0], road[2 * j + 1, 0], road[2 * j + 2, 0]
             r0, r1, r2 = road[2 * j, 1], road[2 * j + 1, 1], road[2 * j + 2, 1]
-            ab1, aa1, _ = self._acc((zb, za, vb, va), area, q0, r0)
-            aw, filt = self._wk(filt, ab1)
+            ab1, aa1, _ = self._acc(p, ac, (zb, za, vb, va), area, q0, r0)
+            aw, filt = self._wk(sos, filt, ab1)
             aw2 = aw2 + aw * aw
             vb2, va2 = vb + hh * ab1, va + hh * aa1
-            ab2, aa2, _ = self._acc((zb + hh * vb, za + hh * va, vb2, va2), area, q1, r1)
+            ab2, aa2, _ = self._acc(p, ac, (zb + hh * vb, za + hh * va, vb2, va2), area, q1, r1)
             vb3, va3 = vb + hh * ab2, va + hh * aa2
-            ab3, aa3, _ = self._acc((zb + hh * vb2, za + hh * va2, vb3, va3), area, q1, r1)
+            ab3, aa3, _ = self._acc(p, ac, (zb + hh * vb2, za + hh * va2, vb3, va3), area, q1,
+                                    r1)
             vb4, va4 = vb + h * ab3, va + h * aa3
-            ab4, aa4, _ = self._acc((zb + h * vb3, za + h * va3, vb4, va4), area, q2, r2)
+            ab4, aa4, _ = self._acc(p, ac, (zb + h * vb3, za + h * va3, vb4, va4), area, q2, r2)
             zb, za, vb, va = (zb + h / 6 * (vb + 2 * vb2 + 2 * vb3 + vb4),
                               za + h / 6 * (va + 2 * va2 + 2 * va3 + va4),
                               vb + h / 6 * (ab1 + 2 * ab2 + 2 * ab3 + ab4),
                               va + h / 6 * (aa1 + 2 * aa2 + 2 * aa3 + aa4))
-        _, _, ft = self._acc((zb, za, vb, va), area, road[2 * nsub, 0], road[2 * nsub, 1])
+        _, _, ft = self._acc(p, ac, (zb, za, vb, va), area, road[2 * nsub, 0],
+                             road[2 * nsub, 1])
         x = zb - za
-        u = ca.fmax(x / self.p[ph.XB], x / self.p[ph.XR])  # x_b < 0: -x / bump_travel
-        e = ca.fmax(0.0, (u - self.onset) / (1.0 - self.onset))
-        terms = ca.vertcat(-self.weights["comfort"] * (aw2 / nsub) * inv[0] ** 2,
-                           -self.weights["travel"] * e * e,
-                           -self.weights["tire_load"] * (ft * inv[1]) ** 2)
+        u = ca.fmax(x / p[ph.XB], x / p[ph.XR])  # x_b < 0: -x / bump_travel
+        e = ca.fmax(0.0, (u - c["onset"]) / (1.0 - c["onset"]))
+        terms = ca.vertcat(-c["w_comfort"] * (aw2 / nsub) * inv[0] ** 2,
+                           -c["w_travel"] * e * e,
+                           -c["w_tire_load"] * (ft * inv[1]) ** 2)
         x_next = ca.vertcat(zb, za, vb, va, area, filt)
-        return ca.Function("hps_step", [xs, act, road, inv], [x_next, terms, aw, ft],
-                           ["x", "a", "road", "inv"], ["x_next", "terms", "aw", "ft"])
+        return ca.Function("hps_step", [xs, act, road, inv, th], [x_next, terms, aw, ft],
+                           ["x", "a", "road", "inv", "theta"], ["x_next", "terms", "aw", "ft"])
 
-    def _wk(self, z: Any, x: Any) -> tuple[Any, Any]:
+    def _wk(self, sos: Any, z: Any, x: Any) -> tuple[Any, Any]:
         """One sample through the Wk sections (transposed direct form II, as
         :func:`hps_gym.streaming.sos_step_flat`): (output, next filter state)."""
         out = []
-        for s, (b0, b1, b2, _, a1, a2) in enumerate(self.sc.sos):
+        for s, (b0, b1, b2, _, a1, a2) in enumerate(sos):
             y = b0 * x + z[2 * s]
             out += [b1 * x - a1 * y + z[2 * s + 1], b2 * x - a2 * y]
             x = y
         return x, self.ca.vertcat(*out)
 
-    def chatter(self, a: Any, a_prev: Any) -> Any:
-        """The chatter term of action a after a_prev (u = (a + 1) / 2)."""
+    def chatter(self, a: Any, a_prev: Any, weight: Any = None) -> Any:
+        """The chatter term of action a after a_prev (u = (a + 1) / 2); ``weight``: the
+        chatter weight (a number or a symbol; default this scenario's)."""
         du = 0.5 * (a - a_prev)
-        return -self.weights["chatter"] * du * du
+        w = self.weights["chatter"] if weight is None else weight
+        return -w * du * du
+
+    def chatter_weight(self, theta: Any) -> Any:
+        """The chatter weight inside a (symbolic) ``theta``."""
+        return theta[ph.N_PARAMS + THETA_HEAD.index("w_chatter")]
 
     def simulate(self, actions: np.ndarray, x0: np.ndarray | None = None
                  ) -> tuple[np.ndarray, float]:
@@ -211,7 +260,7 @@ class StepModel:
         total, a_prev = 0.0, 0.0
         for k, a in enumerate(np.asarray(actions, float).reshape(-1)):
             a = float(np.clip(a, -1.0, 1.0))
-            xn, terms, _, _ = self.function(x, a, sc.road_window(k), inv)
+            xn, terms, _, _ = self.function(x, a, sc.road_window(k), inv, self.theta)
             x = np.asarray(xn).ravel()
             states.append(x)
             total += float(np.sum(np.asarray(terms))) + float(self.chatter(a, a_prev))

@@ -45,6 +45,7 @@ class MPC:
         preview: True: the road over the horizon is known; False: flat beyond now.
         smoothing: Widths of the smoothed model.
         ipopt_options: Extra IPOPT options over :data:`MPC_IPOPT`.
+        compiled: Solve with the NLP compiled to C (:mod:`hps_gym.optimal.codegen`).
     """
 
     key = "mpc"
@@ -52,7 +53,7 @@ class MPC:
 
     def __init__(self, env: Any, horizon: int = 20, preview: bool = True,
                  smoothing: Smoothing | None = None,
-                 ipopt_options: dict[str, Any] | None = None) -> None:
+                 ipopt_options: dict[str, Any] | None = None, compiled: bool = False) -> None:
         if int(horizon) != horizon or horizon < 1:
             raise ValueError(f"horizon={horizon!r} must be a positive integer (control steps)")
         base = getattr(env, "unwrapped", env)
@@ -67,6 +68,7 @@ class MPC:
                      f"{self.horizon} steps)"
         self.smoothing = smoothing
         self.options = dict(MPC_IPOPT, **(ipopt_options or {}))
+        self.compiled = bool(compiled)
         self.problem: ShootingProblem | None = None
         self.solve_times: list[float] = []
         self.iterations: list[int] = []
@@ -82,7 +84,8 @@ class MPC:
         if self.problem is None:
             model = StepModel(sc, self.smoothing)
             passive = rollout_scale(sc)
-            self.problem = ShootingProblem(model, self.horizon, passive, self.options)
+            self.problem = ShootingProblem(model, self.horizon, passive, self.options,
+                                           compiled=self.compiled)
         self._road_key = key
         self._plan = None
 

@@ -7,8 +7,10 @@ objective is minus the mean reward per step. States are scaled by fixed
 per-component magnitudes so that IPOPT sees variables of order one.
 
 The problem is parametric in the initial state, the previous action, the
-tire road of every step and the reward scales, so one compiled solver serves
-every start of a ceiling and every step of a receding-horizon controller.
+tire road of every step, the reward scales and the model's numbers (the car's
+parameters, the env's constants: :attr:`StepModel.theta`), so one solver serves
+every start of a ceiling, every step of a receding-horizon controller and, compiled
+(``compiled=True``, :mod:`hps_gym.optimal.codegen`), every scenario of a structure.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ DEFAULT_IPOPT: dict[str, Any] = {
     "ipopt.print_level": 0,
     "ipopt.sb": "yes",
     "print_time": 0,
-    "ipopt.max_iter": 400,
+    "ipopt.max_iter": 200,
     "ipopt.tol": 1e-5,
     "ipopt.acceptable_tol": 1e-3,
     "ipopt.acceptable_iter": 5,
@@ -41,7 +43,10 @@ action bounds: a classical law's bang-bang commands sit on them, and pushing suc
 rear strut: the skyhook start ended in ``Restoration_Failed`` with the defaults and
 converged in 149 iterations with 1e-4). The tolerances (1e-5, acceptable 1e-3 after 5
 iterations) halve the solve time of a 0.8 s bump episode of the empty rear strut (603 s
-with 1e-6 / 1e-4 / 8, 290 s with these) for a ceiling 1e-4 of its gain over passive lower."""
+with 1e-6 / 1e-4 / 8, 290 s with these) for a ceiling 1e-4 of its gain over passive
+lower. A start that needs more than 150 iterations spends them in IPOPT's linear algebra
+(about 1 s each on a 2 s episode, against 0.1 s for a converging start) and, where
+measured, ended below the best start; at most 200 iterations bounds that."""
 
 
 @dataclass
@@ -82,10 +87,13 @@ class ShootingProblem:
         n: Control steps of the horizon.
         scale: (nx,) magnitudes of the state components (the NLP uses state / scale).
         options: IPOPT options over :data:`DEFAULT_IPOPT`.
+        compiled: Evaluate the NLP's functions as compiled C (built once per structure
+            and machine, :func:`hps_gym.optimal.codegen.compiled_nlpsol`) instead of on
+            CasADi's virtual machine.
     """
 
     def __init__(self, model: StepModel, n: int, scale: np.ndarray,
-                 options: dict[str, Any] | None = None) -> None:
+                 options: dict[str, Any] | None = None, compiled: bool = False) -> None:
         ca = model.ca
         self.model, self.n, self.nx = model, int(n), model.nx
         self.scale = np.asarray(scale, dtype=float)
@@ -96,19 +104,26 @@ class ShootingProblem:
         a_prev = ca.MX.sym("a_prev")
         road = ca.MX.sym("road", nr, 2 * n)
         inv = ca.MX.sym("inv", 2)
-        s = ca.DM(self.scale)
+        theta = ca.MX.sym("theta", model.n_theta)
+        s = ca.MX.sym("scale", nx)  # a parameter too: one compiled solver for every scale
         prev = ca.horzcat(x0 / s, xs[:, : n - 1])
         fmap = model.function.map(n)
-        x_next, terms, _, _ = fmap(prev * ca.repmat(s, 1, n), u, road, ca.repmat(inv, 1, n))
+        x_next, terms, _, _ = fmap(prev * ca.repmat(s, 1, n), u, road, ca.repmat(inv, 1, n),
+                                   ca.repmat(theta, 1, n))
         defects = x_next / ca.repmat(s, 1, n) - xs
         us = ca.horzcat(a_prev, u)
-        chatter = model.chatter(us[1:], us[:-1])
+        chatter = model.chatter(us[1:], us[:-1], model.chatter_weight(theta))
         total = ca.sum2(ca.sum1(terms)) + ca.sum2(chatter)
         self.w = ca.veccat(xs, u)
-        self.p = ca.vertcat(x0, a_prev, ca.vec(road), inv)
+        self.p = ca.vertcat(x0, a_prev, ca.vec(road), inv, theta, s)
         nlp = {"x": self.w, "p": self.p, "f": -total / n, "g": ca.vec(defects)}
         opts = dict(DEFAULT_IPOPT, **(options or {}))
-        self.solver = ca.nlpsol("hps_shooting", "ipopt", nlp, opts)
+        if compiled:
+            from hps_gym.optimal.codegen import compiled_nlpsol
+
+            self.solver = compiled_nlpsol(ca, f"hps_shooting_n{n}", nlp, opts)
+        else:
+            self.solver = ca.nlpsol("hps_shooting", "ipopt", nlp, opts)
         self.n_w = nx * n + n
         lb = np.full(self.n_w, -np.inf)
         ub = np.full(self.n_w, np.inf)
@@ -129,9 +144,11 @@ class ShootingProblem:
 
     def params(self, x0: np.ndarray, a_prev: float, road_windows: np.ndarray,
                inv: tuple[float, float]) -> np.ndarray:
-        """Parameter vector: road_windows (n, 2 substeps + 1, 2), the tire road per step."""
+        """Parameter vector: road_windows (n, 2 substeps + 1, 2), the tire road per step;
+        then the model's numbers and the state scale."""
         road = np.concatenate(list(road_windows), axis=1)  # (nr, 2 n)
-        return np.concatenate([x0, [a_prev], road.ravel(order="F"), inv])
+        return np.concatenate([x0, [a_prev], road.ravel(order="F"), inv, self.model.theta,
+                               self.scale])
 
     def solve(self, w0: np.ndarray, p: np.ndarray, x0: np.ndarray,
               lam_g0: np.ndarray | None = None) -> Solution:

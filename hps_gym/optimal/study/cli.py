@@ -27,7 +27,7 @@ from hps_gym.optimal.study.files import (
     write_meta,
     write_schedules,
 )
-from hps_gym.optimal.study.solve import AGENT_PREFIX, horizon_study, solve_all
+from hps_gym.optimal.study.solve import AGENT_PREFIX, COMPILED, horizon_study, solve_all
 from hps_gym.optimal.study.tables import write_markdown
 
 __all__ = ["main"]
@@ -60,6 +60,9 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
     ap.add_argument("--add-agents", action="store_true",
                     help="only add (or replace) the --agents rows in the results of "
                          "--data-out and rewrite --out's ceiling.md and figure (no solve)")
+    ap.add_argument("--no-compile", action="store_true",
+                    help="solve on CasADi's virtual machine instead of compiled C (slower, the "
+                         "same results; the compiled NLPs are cached, hps_gym.optimal.codegen)")
     ap.add_argument("--jobs", type=int, default=1,
                     help="worker processes solving scenarios in parallel (one per core at "
                          "most; each single-threaded; the results are written in scenario "
@@ -68,6 +71,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
                     help="comma-separated MPC horizons: compare them on the first scenario "
                          "and print a table (no files written)")
     args = ap.parse_args(argv)
+    COMPILED["on"] = not args.no_compile
     if args.provenance is not None:
         p = provenance(args.provenance.read_text())
         write_meta(args.data_out / META_NAME, p["command"], p["version"], p["n_scenarios"],

@@ -56,13 +56,18 @@ def validation_best_law(plant: str) -> str:
     return best_law(plant)
 
 
+COMPILED = {"on": True}
+"""Whether the study's NLPs run as compiled C (:mod:`hps_gym.optimal.codegen`; ``--no-compile``
+turns it off)."""
+
+
 def run_mpc(scenario: Any, preview: bool, horizon: int) -> tuple[Any, Any]:
     """Exact-env episode of full-state MPC: (rollout, the MPC with its solve times)."""
     from hps_gym.optimal.mpc import MPC
     from hps_gym.optimal.scenario import rollout
 
     env = scenario.make_env()
-    mpc = MPC(env, horizon=horizon, preview=preview)
+    mpc = MPC(env, horizon=horizon, preview=preview, compiled=COMPILED["on"])
     ro = rollout(scenario, policy=lambda obs: mpc.predict(obs)[0], env=env)
     env.close()
     return ro, mpc
@@ -141,13 +146,18 @@ def run_case(case: Case, horizon: int, mpc: bool, agents: dict[str, Any] | None 
                                           f"{times.max():.3f} s"})
     rolled = {AGENT_PREFIX + n: run_agent(case, pol) for n, pol in (agents or {}).items()}
     t0 = time.perf_counter()
-    res = optimal_schedule(case.env_kwargs, case.road, laws=(best_law,))
+    res = optimal_schedule(case.env_kwargs, case.road, laws=(best_law,),
+                           compiled=COMPILED["on"])
     played = {**laws, **{k: ro for k, (ro, _) in closed.items()}, **rolled}
     beaten = {k: ro.actions for k, ro in played.items()
               if k != best_law and ro.episode_return > res.episode_return}
-    if beaten:
-        res = optimal_schedule(case.env_kwargs, case.road, laws=(best_law,),
-                               extra_starts=beaten)
+    if beaten:  # optimise from the controllers that beat it too, and keep the best of both
+        again = optimal_schedule(case.env_kwargs, case.road, laws=(best_law,),
+                                 extra_starts=beaten, compiled=COMPILED["on"],
+                                 solve_from=list(beaten))
+        starts = res.starts + again.starts
+        res = again if again.episode_return > res.episode_return else res
+        res.starts = starts
     wall = time.perf_counter() - t0
     j_p, j_c = res.start_return("passive"), res.episode_return
     j_b = res.start_return("best_constant")
