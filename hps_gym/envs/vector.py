@@ -13,7 +13,8 @@ from gymnasium.vector.utils import batch_space
 
 from hps_gym.envs import core
 from hps_gym.envs.config import ConfigError, EnvConfig
-from hps_gym.envs.quarter_car import ENV_DOC, car_spaces, control_rate, episode_spec
+from hps_gym.envs.doc import ENV_DOC
+from hps_gym.envs.quarter_car import car_spaces, control_rate, episode_spec
 from hps_gym.envs.road_dist import road_sampler
 
 __all__ = ["HPSQuarterCarVectorEnv"]
