@@ -479,7 +479,7 @@ def test_gains_files_were_tuned_for_this_objective_on_training_roads(plant):
     assert evaluate.best_law(plant) == meta["best_law"]
     gains = controllers.load_gains(plant=plant)["best_passive"]
     for axle in ("front", "rear"):
-        env = {"axle": axle, "plant": plant} if rollout._plant_axis() else {"axle": axle}
+        env = {"axle": axle, "plant": plant}
         assert controllers.BestPassive(env).action == gains[f"{axle}_action"]
 
 

@@ -75,7 +75,7 @@ def _law(key: str, plant: str, gains_file: Path | None, label: str | None = None
          ) -> Policy:
     from hps_gym.controllers import make_controller
 
-    probe = make_controller(key, {"plant": plant} if rollout._plant_axis() else None,
+    probe = make_controller(key, {"plant": plant},
                             gains_file=gains_file)
 
     def make(env: Any) -> Any:
@@ -207,24 +207,12 @@ def _agent_knows(obj: Any, kwargs: Mapping[str, Any]) -> tuple[str, bool]:
 def scenarios(quick: bool = False, seeds: int | None = None,
               families: Sequence[str] = suite.ALL_FAMILIES, plant: str = "paper"
               ) -> list[suite.Scenario]:
-    """The scenarios of the main job on one plant (the held-out mid payload only where
-    the plant takes a payload fraction)."""
+    """The scenarios of the main job on one plant (every plant takes the held-out mid
+    payload, a payload fraction)."""
     out = [s for s in suite.evaluation_suite(quick=quick, seeds=seeds) if s.family in families]
     if "heldout" in families:
-        out += suite.heldout_scenarios(quick=quick, seeds=seeds,
-                                       mid_payload=_takes_fraction(plant))
+        out += suite.heldout_scenarios(quick=quick, seeds=seeds)
     return out
-
-
-def _takes_fraction(plant: str) -> bool:
-    from hps_gym.envs.config import ConfigError, EnvConfig
-
-    try:
-        EnvConfig.coerce(load=suite.MID_PAYLOAD,
-                         **({"plant": plant} if rollout._plant_axis() else {}))
-    except (ConfigError, TypeError, ValueError):
-        return False
-    return True
 
 
 _JOB: dict[str, Any] = {}

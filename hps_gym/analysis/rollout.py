@@ -16,7 +16,6 @@ by substep exactly as the env's kernel does, which reproduces the env's trajecto
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import sys
 import time
@@ -84,16 +83,10 @@ class FixedActions:
 
 
 def plants() -> tuple[str, ...]:
-    """The plants the env offers (``hps_gym.params.PLANTS``; only the paper's if none)."""
+    """The plants the env offers (``hps_gym.params.PLANTS``)."""
     from hps_gym import params
 
-    return tuple(getattr(params, "PLANTS", ("paper",)))
-
-
-def _plant_axis() -> bool:
-    from hps_gym.envs.config import EnvConfig
-
-    return "plant" in {f.name for f in dataclasses.fields(EnvConfig)}
+    return tuple(params.PLANTS)
 
 
 def env_kwargs(plant: str, axle: str, load: Any, duration: float,
@@ -107,9 +100,7 @@ def env_kwargs(plant: str, axle: str, load: Any, duration: float,
     if plant not in plants():
         raise ValueError(f"plant={plant!r} is not one of {list(plants())}")
     out = {k: v for k, v in dict(extra or {}).items() if k != "reward"}
-    out.update(axle=axle, load=load, duration=duration)
-    if _plant_axis():
-        out["plant"] = plant
+    out.update(axle=axle, load=load, duration=duration, plant=plant)
     return out
 
 
@@ -366,7 +357,7 @@ def _substeps(plant: str, axle: str, load: Any, valve: Mapping[str, float]) -> i
     from hps_gym.params import circle_area
 
     base = EnvConfig()
-    probe = dict(axle=axle, load=load, **({"plant": plant} if _plant_axis() else {}))
+    probe = dict(axle=axle, load=load, plant=plant)
     car = EnvConfig.coerce(**probe).car()
     h_max = physics.max_stable_step(car, circle_area(valve["valve_min_diameter"]))
     return max(base.substeps, math.ceil(base.dt / h_max))
