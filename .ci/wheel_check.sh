@@ -98,7 +98,7 @@ grep -q "## Against the ceiling" "$work/report/evaluation.md" || { log "the ceil
 grep -q "| agent " "$work/report/evaluation.md" || { log "the shipped agent is missing from the report"; exit 1; }
 log "hps-gym train --config td3 (by name)"
 quiet "$work/venv/bin/hps-gym" train --config td3 --seed 0 --total-timesteps 300 --no-progress \
-  --set n_envs=2 --set env_variants=[] --set eval.freq=0 --set hyperparameters.learning_starts=100 \
+  --set n_envs=2 --set benchmark_env=false --set eval.freq=0 --set hyperparameters.learning_starts=100 \
   --set hyperparameters.batch_size=32 --out "$work/run"
 test -f "$work/run/config.yml"
 log "ok"

@@ -56,7 +56,7 @@ def reward_record(reward: Mapping[str, Any] | None, dt: float = 0.01,
     return out
 
 
-def _observes(env_kwargs: Mapping[str, Any], frame_stack: int) -> str:
+def observation_text(env_kwargs: Mapping[str, Any], frame_stack: int) -> str:
     sees = "full state" if env_kwargs.get("observation") == "full" else "sensors"
     if env_kwargs.get("strut_pressure"):
         sees += " and strut pressure"
@@ -123,5 +123,5 @@ def describe(env_kwargs: Mapping[str, Any], meta: Mapping[str, Any],
     """The :class:`Description` of an exported agent (its ``agent.yml``)."""
     config = meta.get("config") or {}
     trained_on, payloads, plants = _trained_on(env_kwargs, config)
-    return Description(_observes(env_kwargs, frame_stack), trained_on,
+    return Description(observation_text(env_kwargs, frame_stack), trained_on,
                        _reward(meta.get("trained_reward"), env_kwargs), payloads, plants)

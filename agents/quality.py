@@ -36,7 +36,8 @@ BAR_NAME = "laws.json"
 def law_scores(seeds: int = 2) -> dict[str, dict[str, float]]:
     """Validation score of the passive strut, the best fixed opening and every tuned law:
     plant -> controller -> mean objective score over that plant's validation episodes."""
-    from hps_gym.analysis import evaluate, rollout, suite
+    from hps_gym.analysis import main_job as evaluate
+    from hps_gym.analysis import rollout, suite
 
     from .callbacks import objective_score
 

@@ -1,30 +1,16 @@
-# TD3 on HPSQuarterCar-v0 (rl-baselines3-zoo style; see docs/agents.md).
-# Off-policy: one gradient step per 16 env steps (train_freq 1 x 16 cars, gradient_steps 1):
-# the budget (100k steps, ~6k gradient steps) is what fits a few minutes on the shared 2 cores.
-#   hps-gym train --config configs/td3.yml --seed 0 --out runs/td3-s0
+# TD3 on the benchmark's training env (benchmark_env: both plants, both struts, full and
+# empty; the training roads; the benchmark's default reward), validated on its validation
+# split (eval.scenarios: suite; docs/agents.md). Off-policy: one gradient step per 16 env
+# steps (train_freq 1 x 16 cars, gradient_steps 1), a budget of a few minutes on 2 cores.
+#   hps-gym train --config td3 --seed 0 --out runs/td3-s0
 HPSQuarterCar-v0:
   algo: td3
   n_timesteps: 100000
   n_envs: 16
   vec_env: batched
   normalize: {norm_obs: true, norm_reward: false, clip_obs: 10.0}
-  env_kwargs:
-    observation: sensors
-    reward: {travel: 10.0, travel_onset: 0.6}
-    road:
-      type: mixture
-      weights: [0.35, 0.3, 0.35]
-      roads:
-        - {type: sine, frequency: {loguniform: [0.5, 5.0]}, amplitude: {uniform: [0.01, 0.05]},
-           phase: {uniform: [0.0, 6.2832]}}
-        - {type: half_sine, height: {uniform: [0.04, 0.08]}, length: {uniform: [0.5, 0.8]},
-           speed: {uniform: [2.0, 14.0]}, start_time: {uniform: [0.5, 2.0]}, period: {uniform: [2.0, 4.0]}}
-        - {type: iso8608, class: [C, D, E], speed: {uniform: [4.0, 14.0]}}
-  env_variants:
-    - {axle: front, load: full}
-    - {axle: front, load: empty}
-    - {axle: rear, load: full}
-    - {axle: rear, load: empty}
+  env_kwargs: {observation: sensors}
+  benchmark_env: true
   policy: MlpPolicy
   policy_kwargs: {net_arch: [128, 128], activation_fn: relu}
   hyperparameters:
@@ -40,7 +26,7 @@ HPSQuarterCar-v0:
     target_policy_noise: 0.1
     target_noise_clip: 0.3
     action_noise: {type: normal, sigma: 0.2}
-  eval: {freq: 25000, n_episodes_per_scenario: 1, deterministic: true, scenarios: validation}
+  eval: {freq: 25000, n_episodes_per_scenario: 1, deterministic: true, scenarios: suite}
   checkpoint_freq: 25000
   seed: 0
   torch_threads: 1

@@ -27,7 +27,7 @@ import importlib
 import sys
 
 COMMANDS = {
-    "evaluate": ("hps_gym.analysis.evaluate", "the benchmark: every controller on the declared "
+    "evaluate": ("hps_gym.analysis.main_job", "the benchmark: every controller on the declared "
                  "objective, per plant and road family"),
     "reproduce": ("hps_gym.paper", "reproduce the paper's figures and numbers"),
     "list": ("hps_gym.listing", "presets, plants, road types, shipped agents and configs"),

@@ -135,7 +135,7 @@ def tiny_models(tmp_path_factory):
                        ("sac", ["hyperparameters.learning_starts=50"]),
                        ("td3", ["hyperparameters.learning_starts=50"])):
         cfg = load_config(ROOT / "configs" / f"{algo}.yml",
-                          ["n_envs=4", "env_variants=[]", "vec_env=dummy", *sets])
+                          ["n_envs=4", "benchmark_env=false", "vec_env=dummy", *sets])
         venv = wrap_normalize(make_vec_env(cfg, seed=1), cfg)
         model = build_model(cfg, venv, seed=1)
         model.learn(128)
@@ -218,7 +218,8 @@ def test_shipped_agent_runs_on_any_road():
 def test_shipped_agent_in_the_evaluation_harness():
     """The shipped agent is found through the registered agent loaders and runs in the
     batched evaluation with the benchmark reward (its own training reward dropped)."""
-    from hps_gym.analysis import evaluate, rollout, suite
+    from hps_gym.analysis import main_job as evaluate
+    from hps_gym.analysis import rollout, suite
 
     pol = evaluate.agent_policy("td3-long")
     assert pol is not None and "reward" not in pol.env_kwargs

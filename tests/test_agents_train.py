@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY = ["--set", "n_envs=2", "--set", "env_variants=[]", "--set", "eval.freq=0",
+TINY = ["--set", "n_envs=2", "--set", "benchmark_env=false", "--set", "eval.freq=0",
         "--set", "eval.scenarios=validation_small", "--no-progress"]
 ALGO_SETS = {
     "ppo": ["--set", "hyperparameters.n_steps=64", "--set", "hyperparameters.batch_size=64",
@@ -85,7 +85,7 @@ def _tiny_cfg(seed: int = 0, eval_freq: int = 0):
     from agents.config import load_config
 
     return load_config(ROOT / "configs" / "ppo.yml",
-                       ["n_envs=2", "env_variants=[]", f"eval.freq={eval_freq}",
+                       ["n_envs=2", "benchmark_env=false", f"eval.freq={eval_freq}",
                         "eval.scenarios=validation_small", "hyperparameters.n_steps=64",
                         "hyperparameters.batch_size=64", "hyperparameters.n_epochs=2",
                         "n_timesteps=256", "checkpoint_freq=128"], seed=seed)

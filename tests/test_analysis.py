@@ -13,9 +13,9 @@ from scipy import stats
 
 from hps_gym import controllers
 from hps_gym.analysis import (
+    candidates,
     ceiling,
     ceiling_section,
-    evaluate,
     findings,
     frontier,
     phrases,
@@ -23,6 +23,7 @@ from hps_gym.analysis import (
     suite,
     summary,
 )
+from hps_gym.analysis import main_job as evaluate
 from hps_gym.analysis import statistics as st
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -292,7 +293,7 @@ def test_layer_rule_imports_point_one_way():
                    for n in fig)
     for low in ("suite", "metrics", "frontier", "statistics", "ceiling"):
         assert not any(n.startswith(("hps_gym.analysis.report", "hps_gym.analysis.rollout",
-                                     "hps_gym.analysis.evaluate"))
+                                     "hps_gym.analysis.main_job"))
                        for n in imports(pkg / "analysis" / f"{low}.py")), low
 
 
@@ -310,7 +311,8 @@ def test_agent_policy_from_a_loader_drops_its_reward():
     assert pol is not None and pol.key == "agent:stub" and pol.kind == "agent"
     assert pol.env_kwargs == {"observation": "sensors"}
     assert "another reward" in pol.knows
-    assert evaluate.agent_policy("missing", loaders=[boom]) is None
+    with pytest.raises(candidates.CandidateError, match="FileNotFoundError: missing"):
+        evaluate.agent_policy("missing", loaders=[boom])
 
 
 def test_evaluate_writes_summary_csv_with_the_required_columns(tmp_path, capsys):
@@ -335,9 +337,10 @@ def test_evaluate_writes_summary_csv_with_the_required_columns(tmp_path, capsys)
     assert len(passive) == 10  # per plant: one per family and all
     assert all(float(r["objective"]) == 0.0 for r in passive)
     md = (tmp_path / "evaluation.md").read_text()
-    assert "## paper plant" in md and "frontier_paper.png" in md
+    assert "## paper plant" in md and "objective_paper.png" in md  # quick: no sweep
     _check_ceiling_columns(reader.fieldnames, rows, md)
-    assert (tmp_path / "frontier_paper.png").stat().st_size > 1000
+    assert (tmp_path / "objective_paper.png").stat().st_size > 1000
+    assert not (tmp_path / "frontier.csv").exists()
     assert not list(tmp_path.rglob(".*tmp*"))
 
 
@@ -495,12 +498,12 @@ def test_load_blind_row_models_the_full_truck():
     assert sum(p.best for p in pols.values()) == 1
 
 
-def test_no_agent_loader_is_a_message_not_an_error(monkeypatch, capsys):
+def test_no_agent_loader_is_an_error_that_says_how_to_get_one(monkeypatch):
     from hps_gym import plugins
 
     monkeypatch.setattr(plugins, "agent_loaders", lambda: {})
-    assert evaluate.agent_policy("td3-long") is None
-    assert "no agent loader is installed" in capsys.readouterr().err
+    with pytest.raises(candidates.CandidateError, match="no agent loader is installed"):
+        evaluate.agent_policy("td3-long")
 
 
 def test_evaluate_script_help():

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from hps_gym.analysis import evaluate
+from hps_gym.analysis import main_job as evaluate
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED = ROOT / "docs" / "evaluation" / "summary.csv"

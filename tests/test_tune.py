@@ -151,6 +151,11 @@ def test_score_and_storage_resolution(monkeypatch):
     pen = {"metric": "val_wk_ratio", "penalties": {"val_tire_ratio": {"max": 1.0, "weight": 2}}}
     assert tune.score(row, pen) == pytest.approx(1.2)
     assert tune.score(row, {"metric": "val_reward"}) == pytest.approx(5.0)
+    # the default: the benchmark objective on the validation split, maximised
+    assert tune.score({**row, "val_objective": 42.0}, {}) == pytest.approx(-42.0)
+    for algo in ("ppo", "sac", "td3"):
+        spec = tune.load_search(algo)
+        assert spec.objective.get("metric", "val_objective") == "val_objective", algo
     monkeypatch.delenv(tune.STORAGE_ENV, raising=False)
     assert tune.resolve_storage() == tune.DEFAULT_STORAGE
     monkeypatch.setenv(tune.STORAGE_ENV, "postgresql://u:p@h/db")
@@ -290,7 +295,7 @@ def test_killed_worker_loses_only_its_trial(tmp_path, storage_url):
 
 def test_multiseed_runs_each_seed_once_and_reports(tmp_path, search_file):
     """Two seeds as two queued trials (SQLite), then the evaluation report of both runs."""
-    pytest.importorskip("hps_gym.analysis.evaluate")
+    pytest.importorskip("hps_gym.analysis.main_job")
     url = f"sqlite:///{tmp_path / 'seeds.db'}"
     name = _study_name("seeds")
     res = subprocess.run(

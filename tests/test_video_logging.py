@@ -58,7 +58,7 @@ def test_training_logs_to_tensorboard(tmp_path) -> None:
     res = subprocess.run(
         [sys.executable, "-m", "hps_gym.cli", "train", "--config", "configs/ppo.yml",
          "--total-timesteps", "128", "--out", str(out), "--no-progress",
-         "--set", "n_envs=2", "--set", "env_variants=[]", "--set", "eval.freq=0",
+         "--set", "n_envs=2", "--set", "benchmark_env=false", "--set", "eval.freq=0",
          "--set", "eval.scenarios=validation_small", "--set", "hyperparameters.n_steps=64",
          "--set", "hyperparameters.batch_size=64", "--set", "hyperparameters.n_epochs=1"],
         capture_output=True, text=True, cwd=ROOT, timeout=300)

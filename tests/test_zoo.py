@@ -41,9 +41,18 @@ def _policy_kwargs(text: str) -> dict:
 def test_the_zoo_file_carries_the_settings_of_our_config(algo) -> None:
     import torch.nn as nn
 
+    from agents.config import load_config
+    from hps_gym.analysis import benchmark_env_kwargs
+
     zoo, ours = _zoo(algo), _ours(algo)
-    for key in ("n_timesteps", "n_envs", "normalize", "env_kwargs", "policy"):
+    for key in ("n_timesteps", "n_envs", "normalize", "policy"):
         assert zoo[key] == ours[key], key
+    # both train on the benchmark's training env: ours as env variants of the vector env,
+    # the zoo's single envs drawing a variant per episode
+    resolved = load_config(algo)
+    assert ours["benchmark_env"] is True
+    assert zoo["env_kwargs"] == {**resolved.env_kwargs, "variants": resolved.env_variants}
+    assert zoo["env_kwargs"] == {"observation": "sensors", **benchmark_env_kwargs()}
     hyper = dict(ours["hyperparameters"])
     lr = hyper.pop("learning_rate")
     if isinstance(lr, dict):
@@ -91,3 +100,23 @@ def test_the_zoo_trains_and_saves_a_model(algo, steps, tmp_path) -> None:
         norm = pickle.load(fh)
     assert norm.obs_rms.count > steps  # VecNormalize saw every transition
     assert len(list(run.glob("*.monitor.csv"))) == _zoo(algo)["n_envs"]  # n_envs from the file
+    if algo == "ppo":  # the zoo's log folder is a way into the benchmark
+        _evaluate_the_zoo_folder(run.parent, tmp_path)
+
+
+def _evaluate_the_zoo_folder(folder: Path, tmp_path: Path) -> None:
+    import csv
+
+    from agents.external import load_zoo
+    from hps_gym.analysis import main_job
+
+    agent = load_zoo(folder)  # the algorithm folder: its latest run
+    assert agent.env_kwargs["observation"] == "sensors" and agent.obs_rms is not None
+    assert "rl-baselines3-zoo" in agent.describe().knows
+    out = tmp_path / "report"
+    assert main_job.main(["--quick", "--plants", "field", "--families", "sine", "--no-plots",
+                          "--quiet", "--jobs", "1", "--agent", str(folder), "--out",
+                          str(out)]) == 0
+    with open(out / "summary.csv", newline="") as fh:
+        rows = {(r["controller"], r["family"]): r for r in csv.DictReader(fh)}
+    assert rows[(f"agent:{folder.name}", "sine")]["objective"] != ""

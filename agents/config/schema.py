@@ -51,6 +51,11 @@ class TrainConfig:
     env_variants: list[dict[str, Any]] = field(default_factory=list)
     """Optional list of env keyword sets (e.g. axle and load) merged over ``env_kwargs``;
     the parallel envs are split evenly between them. Empty: one variant."""
+    benchmark_env: bool = False
+    """Train on the benchmark's training env (:func:`hps_gym.analysis.benchmark_env_kwargs`):
+    its roads (``env_kwargs.road``) and its plants, struts and payloads (``env_variants``),
+    filled in at validation (the resolved config lists them and says false). Excludes
+    ``env_kwargs.road``, ``env_variants`` and ``randomize``."""
     frame_stack: int = 1
     """Observation history: the policy sees the last ``frame_stack`` observations side
     by side (SB3's VecFrameStack, oldest first; zeros before the episode's first step);

@@ -67,6 +67,7 @@ def validate(entry: Mapping[str, Any]) -> TrainConfig:
         raise ConfigError(f"policy={cfg.policy!r}: only 'MlpPolicy' (flat Box observations)")
     cfg.normalize = _check_normalize(cfg.normalize)
     cfg.env_kwargs = mapping("env_kwargs", cfg.env_kwargs)
+    _expand_benchmark_env(cfg)
     cfg.env_variants = check_variants(cfg.env_variants, cfg.n_envs)
     cfg.randomize = check_randomize(cfg.randomize, cfg)
     check_env_kwargs(cfg)
@@ -74,6 +75,26 @@ def validate(entry: Mapping[str, Any]) -> TrainConfig:
     cfg.policy_kwargs = check_policy_kwargs(algo, mapping("policy_kwargs", cfg.policy_kwargs))
     cfg.hyperparameters = check_hyper(algo, mapping("hyperparameters", cfg.hyperparameters))
     return cfg
+
+
+def _expand_benchmark_env(cfg: TrainConfig) -> None:
+    """``benchmark_env: true``: the benchmark's training roads and variants, filled in."""
+    if not isinstance(cfg.benchmark_env, bool):
+        raise ConfigError(f"benchmark_env={cfg.benchmark_env!r} must be true or false")
+    if not cfg.benchmark_env:
+        return
+    taken = [k for k, v in (("env_kwargs.road", "road" in cfg.env_kwargs),
+                            ("env_kwargs.variants", "variants" in cfg.env_kwargs),
+                            ("env_variants", bool(cfg.env_variants)),
+                            ("randomize", bool(cfg.randomize))) if v]
+    if taken:
+        raise ConfigError(f"benchmark_env: true sets the roads and the variants; remove {taken}")
+    from hps_gym.analysis import benchmark_env_kwargs
+
+    bench = benchmark_env_kwargs()
+    cfg.env_kwargs = {**cfg.env_kwargs, "road": bench["road"]}
+    cfg.env_variants = [dict(v) for v in bench["variants"]]
+    cfg.benchmark_env = False
 
 
 def _check_normalize(value: Any) -> dict[str, Any] | bool:

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ..config import ConfigError, TrainConfig
-from .search import METRICS, SearchSpec, base_entry, config_with_params, suggest
+from .search import MAXIMISED, METRICS, SearchSpec, base_entry, config_with_params, suggest
 from .storage import worker_id
 
 VALVE_PASSIVE_KEYS = ("valve_min_diameter", "valve_max_diameter")
@@ -17,10 +17,12 @@ VALVE_PASSIVE_KEYS = ("valve_min_diameter", "valve_max_diameter")
 
 
 def score(row: Mapping[str, Any], objective: Mapping[str, Any]) -> float:
-    """Objective value of one validation row: the metric plus the penalties (minimised)."""
-    metric = objective.get("metric", "val_wk_ratio")
+    """Objective value of one validation row: the metric plus the penalties (minimised).
+    The default metric is ``val_objective``, the benchmark objective on the validation
+    split (maximised, so its negative is minimised)."""
+    metric = objective.get("metric", "val_objective")
     value = float(row[metric])
-    if metric == "val_reward":  # returns are maximised: minimise their negative
+    if metric in MAXIMISED:  # higher is better: minimise the negative
         value = -value
     for name, pen in (objective.get("penalties") or {}).items():
         excess = float(row[name]) - float(pen.get("max", 0.0))
@@ -64,7 +66,10 @@ def rereferenced_row(cfg: TrainConfig, run_dir: Path) -> dict[str, float]:
     m = rollout_metrics(scenarios, act)
     ref = [{k: v for k, v in s.items() if k not in VALVE_PASSIVE_KEYS} for s in scenarios]
     p = rollout_metrics(ref, passive_act)
+    from ..callbacks import objective_score
+
     return {"val_reward": float(np.mean(m["reward"])),
+            "val_objective": float(np.mean(objective_score(m["reward"], p["reward"]))),
             "val_wk_ratio": float(np.mean(m["wk_rms"] / p["wk_rms"])),
             "val_tire_ratio": float(np.mean(m["tire_rms"] / p["tire_rms"])),
             "val_stop_time_s": float(np.mean(m["stop_time"]))}

@@ -22,8 +22,11 @@ from ..config import (
     read_yaml,
 )
 
-METRICS = ("val_wk_ratio", "val_tire_ratio", "val_stop_time_s", "val_reward")
-"""Validation figures (columns of a run's curves.csv) an objective can use."""
+METRICS = ("val_objective", "val_wk_ratio", "val_tire_ratio", "val_stop_time_s", "val_reward")
+"""Validation figures (columns of a run's curves.csv) an objective can use; the default,
+``val_objective``, is the benchmark objective on the validation split (maximised)."""
+MAXIMISED = ("val_objective", "val_reward")
+"""Metrics where higher is better (the study minimises their negative)."""
 
 
 SEARCH_KEYS = ("base", "budget", "objective", "sampler", "pruner", "groups", "space")

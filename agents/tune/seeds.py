@@ -106,7 +106,7 @@ def report(study: Any, out: str | Path, quick: bool = False, controllers: str | 
     Returns:
         The path of ``OUT/evaluation.md``.
     """
-    from hps_gym.analysis import evaluate as ev
+    from hps_gym.analysis import main_job as ev
     from hps_gym.analysis.rollout import Policy
 
     from ..pretrained import load

@@ -14,16 +14,14 @@ base: ../ppo.yml                  # the training config every trial starts from
 budget:                           # set on every trial (dropped again by `tune export`)
   n_timesteps: 200000
   eval.freq: 40000                # each validation is an intermediate value for the pruner
-  eval.scenarios: validation      # training-side roads (agents.callbacks), never the suite
+  eval.scenarios: suite           # the benchmark's validation split (never the evaluation roads)
   checkpoint_freq: 1000000
   progress_bar: false
   # a linear decay to zero; the search sets its initial value
   hyperparameters.learning_rate: {schedule: linear, initial: 3.0e-4, final: 0.0}
 
 objective:
-  metric: val_wk_ratio            # Wk-weighted RMS body acceleration / passive (minimised)
-  penalties:                      # comfort must not be bought with road holding
-    val_tire_ratio: {max: 1.0, weight: 1.0}
+  metric: val_objective           # the benchmark objective on the validation split (maximised)
 
 sampler: {type: tpe, n_startup_trials: 6, multivariate: true}
 pruner: {type: median, n_startup_trials: 4, n_warmup_steps: 80000}

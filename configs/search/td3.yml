@@ -10,15 +10,13 @@ base: ../td3.yml
 budget:
   n_timesteps: 50000
   eval.freq: 12500
-  eval.scenarios: validation
+  eval.scenarios: suite           # the benchmark's validation split (never the evaluation roads)
   checkpoint_freq: 1000000
   progress_bar: false
   hyperparameters.buffer_size: 50000   # SB3 allocates the whole buffer up front
 
 objective:
-  metric: val_wk_ratio
-  penalties:
-    val_tire_ratio: {max: 1.0, weight: 1.0}
+  metric: val_objective           # the benchmark objective on the validation split (maximised)
 
 sampler: {type: tpe, n_startup_trials: 6, multivariate: true}
 pruner: {type: median, n_startup_trials: 4, n_warmup_steps: 25000}

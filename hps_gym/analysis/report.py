@@ -67,6 +67,15 @@ def _heldout_sentence(policies: Mapping[str, Sequence[Any]]) -> str:
     return base
 
 
+def _quick_sentence(rows: Sequence[Row]) -> str:
+    """What a quick run covers, from its rows."""
+    cases = list(dict.fromkeys(r["case"] for r in rows if r["controller"] == REFERENCE))
+    seeds = sorted({int(r["seed"]) for r in rows if r["controller"] == REFERENCE})
+    return (f"**Quick subset**: {len(cases)} cases per plant ({'; '.join(cases)}), "
+            f"{len(seeds)} seeds each; no frontier sweep unless asked. A screening score: "
+            "the full run (`hps-gym evaluate` without `--quick`) is the reference.")
+
+
 def markdown(rows: Sequence[Row], table: Sequence[Row], policies: Mapping[str, Sequence[Any]],
              figures: Sequence[tuple[str, str]], command: str, wall_time: float,
              plant_times: Mapping[str, tuple[float, float]], quick: bool, fingerprint: str,
@@ -82,6 +91,7 @@ def markdown(rows: Sequence[Row], table: Sequence[Row], policies: Mapping[str, S
         f"`{fingerprint}`{', QUICK subset' if quick else ''}; rollouts {wall_time:.0f} s "
         f"wall time in {jobs} process{'es' if jobs > 1 else ''}: {times}). Generated file: "
         "rerun the command rather than editing it.", "",
+        *([_quick_sentence(rows), ""] if quick else []),
         "**Objective** (the env's default reward, docs/objective.md, its comfort term "
         "measured at the integration rate, 1 kHz): the episode return normalised per "
         "episode as 100 (R - R_passive) / |R_passive|, so the paper's passive strut "
@@ -167,9 +177,10 @@ FRONTIER_COLUMNS = ("plant", "family", "diameter_mm", "inside", "dlc_change", "w
 
 def write(out: str | Path, rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
           command: str, wall_time: float, plant_times: Mapping[str, tuple[float, float]],
-          quick: bool, plots: bool, fingerprint: str, jobs: int = 1) -> Path:
-    """Write ``evaluation.md``, ``summary.csv``, ``comparisons.csv``, ``frontier.csv`` and the
-    figures.
+          quick: bool, plots: bool, fingerprint: str, jobs: int = 1, frontier: bool = True
+          ) -> Path:
+    """Write ``evaluation.md``, ``summary.csv``, ``comparisons.csv``, ``frontier.csv`` (when
+    the sweep ran, ``frontier``) and the figures.
 
     ``summary.csv`` (:data:`CSV_COLUMNS`) holds the rows of :func:`summarise` and, after
     them, the rows of the ceiling sets of the committed offline optimum
@@ -190,16 +201,18 @@ def write(out: str | Path, rows: Sequence[Row], policies: Mapping[str, Sequence[
             "dlc_change": 100 * (c["dlc"] - 1), "wk_change": 100 * (c["wk"] - 1),
             "stops_s": c["stops"], "objective": c["objective"]}
            for (p, f), cs in curves.items() for c in cs]
-    write_atomic(out / "frontier.csv", csv_text(pts, FRONTIER_COLUMNS))
+    if frontier:
+        write_atomic(out / "frontier.csv", csv_text(pts, FRONTIER_COLUMNS))
     figures: list[tuple[str, str]] = []
     if plots:
         from hps_gym.analysis import figures as fg
 
         for plant in policies:
-            name = f"frontier_{plant}.png"
-            write_atomic(out / name, fg.png(fg.frontier_figure(curves, table, plant)))
-            figures.append((name, f"{plant} plant: Wk RMS against RMS dynamic tire load and "
-                                  "time on the stops, fixed openings and controllers"))
+            if frontier:
+                name = f"frontier_{plant}.png"
+                write_atomic(out / name, fg.png(fg.frontier_figure(curves, table, plant)))
+                figures.append((name, f"{plant} plant: Wk RMS against RMS dynamic tire load "
+                                      "and time on the stops, fixed openings and controllers"))
             name = f"objective_{plant}.png"
             write_atomic(out / name, fg.png(fg.objective_figure(table, plant)))
             figures.append((name, f"{plant} plant: objective per family, 95 % intervals"))

@@ -25,7 +25,8 @@ from hps_gym.roads import Road
 from hps_gym.validate import is_real, positive
 from hps_gym.valve import ValveMap
 
-__all__ = ["ConfigError", "EnvConfig", "NOISE_SENSORS", "NOISE_SCALES", "TERMINATIONS"]
+__all__ = ["ConfigError", "EnvConfig", "NOISE_SENSORS", "NOISE_SCALES", "TERMINATIONS",
+           "VARIANT_KEYS"]
 
 
 class ConfigError(ValueError):
@@ -37,6 +38,8 @@ NOISE_SENSORS: tuple[str, ...] = ("deflection", "deflection_rate", "body_acc", "
 NOISE_SCALES: tuple[float, ...] = (0.01, 0.1, 1.0, 10.0)
 """Typical scale of each noisy sensor [m, m/s, m/s^2, m/s^2]; a scalar ``sensor_noise``
 is the noise standard deviation as a fraction of these."""
+VARIANT_KEYS: tuple[str, ...] = ("plant", "axle", "load", "gas", "car_overrides")
+"""The keys a car variant may set (``EnvConfig.variants``)."""
 TERMINATIONS: tuple[str, ...] = ("stop_hit", "lift_off")
 """Events that can end an episode (``terminate_on``)."""
 OBSERVATIONS: tuple[str, ...] = ("sensors", "full")
@@ -69,7 +72,8 @@ class EnvConfig:
     """Road spec or distribution (see :mod:`hps_gym.envs.road_dist`); None = the
     paper's sine roads and half-sine bumps (``DEFAULT_ROADS``)."""
     dt: float = 0.01
-    """Control interval [s] (100 Hz); the Wk filter runs at 1 / dt."""
+    """Control interval [s] (100 Hz); the reward's Wk filter runs at the RK4 rate,
+    substeps / dt."""
     substeps: int = 10
     """RK4 substeps per control interval (h = dt / substeps = 1 ms by default)."""
     duration: float = 10.0
@@ -116,12 +120,20 @@ class EnvConfig:
     stop_hit_load: float = 1.0
     """Stop force that counts as a hard stop hit, in units of the static sprung
     weight m_b g [-]."""
+    variants: Sequence[Mapping[str, Any]] = ()
+    """Car models to draw from at each reset of the single env (one, uniformly, from its
+    ``np_random``): mappings of :data:`VARIANT_KEYS` (``plant``, ``axle``, ``load``,
+    ``gas``, ``car_overrides``) over this config, e.g. ``[{"plant": "field", "axle":
+    "rear", "load": "empty"}, ...]``; stored as a tuple of sorted pairs. Empty: this
+    config's car in every episode. The native vector env takes none (its cars share one
+    model); ``gym.make_vec(..., vectorization_mode="sync")`` runs single envs that do."""
     _sampler: RoadSampler | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name, value in self._normalised().items():
             object.__setattr__(self, name, value)  # frozen: the one place fields are set
         self._check_timing()
+        self.variant_configs()  # every variant builds (its car, its RK4 stability)
         try:
             object.__setattr__(self, "_sampler", road_sampler(self.road, self.duration))
         except (TypeError, ValueError) as err:
@@ -155,12 +167,48 @@ class EnvConfig:
                 math.isnan(self.valve_rate)):
             raise ConfigError(f"valve_rate={self.valve_rate!r} must be > 0 (math.inf = off)")
         return {"load": self.load if isinstance(self.load, str) else frac,
+                "variants": self._variants(),
                 "car_overrides": _overrides(self.car_overrides), "reward": reward,
                 "substeps": int(self.substeps), "preview": _preview(self.preview),
                 "sensor_noise": _noise(self.sensor_noise),
                 "discrete_levels": _levels(self.discrete_levels),
                 "terminate_on": _terminations(self.terminate_on),
                 "strut_pressure": bool(self.strut_pressure)}
+
+    def _variants(self) -> tuple[tuple[tuple[str, Any], ...], ...]:
+        """``variants`` checked (each a car this config can build) and stored as sorted
+        pairs."""
+        value = self.variants
+        if isinstance(value, (str, Mapping)) or not isinstance(value, Sequence):
+            raise ConfigError(f"variants={value!r} must be a list of mappings of "
+                              f"{list(VARIANT_KEYS)}")
+        out = []
+        for k, v in enumerate(value):
+            items = dict(v) if isinstance(v, Mapping) else (
+                dict(v) if isinstance(v, (tuple, list)) and all(
+                    isinstance(x, (tuple, list)) and len(x) == 2 for x in v) else None)
+            if not items:
+                raise ConfigError(f"variants[{k}]={v!r} must be a non-empty mapping of "
+                                  f"{list(VARIANT_KEYS)}")
+            unknown = sorted(set(items) - set(VARIANT_KEYS))
+            if unknown:
+                raise ConfigError(f"variants[{k}]: unknown key(s) {unknown}; valid: "
+                                  f"{list(VARIANT_KEYS)}")
+            if "car_overrides" in items:
+                items["car_overrides"] = _overrides(items["car_overrides"])
+            out.append(tuple(sorted(items.items())))
+        return tuple(out)
+
+    def variant_configs(self) -> list[EnvConfig]:
+        """One config per entry of ``variants`` (this config with the variant's car and no
+        variants); empty without variants."""
+        out = []
+        for k, items in enumerate(self.variants):
+            try:
+                out.append(EnvConfig.coerce(self, variants=(), **dict(items)))
+            except ConfigError as err:
+                raise ConfigError(f"variants[{k}]: {err}") from None
+        return out
 
     def _check_timing(self) -> None:
         """dt, substeps and duration together, and RK4's stability limit on this car."""

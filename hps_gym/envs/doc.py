@@ -160,7 +160,8 @@ ENV_DOC = r"""
     reward terms ``reward_comfort``, ``reward_travel``, ``reward_tire_load``,
     ``reward_chatter``, ``reward_termination``. ``reset`` returns the same keys
     (reward terms 0) plus ``road`` (the road as a mapping),
-    ``reference_acceleration`` [m/s^2] and ``reference_tire_load`` [N].
+    ``reference_acceleration`` [m/s^2] and ``reference_tire_load`` [N] (and, with
+    ``variants``, ``variant``: the car drawn for the episode).
 
     ``env.unwrapped.plant_state()`` returns the exact state (a frozen
     :class:`PlantState`: positions, velocities, actual and commanded orifice area,
@@ -176,7 +177,10 @@ ENV_DOC = r"""
     ``observation``, ``preview``, ``strut_pressure``, ``velocity_filter_tau``, ``sensor_noise``,
     ``action_type``, ``discrete_levels``, ``valve_min_diameter``,
     ``valve_max_diameter``, ``valve_tau``, ``valve_rate``, ``terminate_on``,
-    ``stop_hit_load``), or ``config=EnvConfig(...)`` / a mapping; plus
+    ``stop_hit_load``, ``variants``: car models to draw one of at every reset, so one env
+    covers several plants, axles and payloads, e.g. the benchmark's training env
+    ``hps_gym.analysis.benchmark_env_kwargs()``; ``env.config`` is then the episode's car,
+    ``env.base_config`` the config as made), or ``config=EnvConfig(...)`` / a mapping; plus
     ``render_mode`` (``"rgb_array"`` or ``"human"``). Unknown keys and bad values
     raise ``ConfigError`` (a ValueError) naming them.
 

@@ -138,7 +138,13 @@ class HPSQuarterCarEnv(gym.Env[np.ndarray, Any]):
             raise ValueError(f"render_mode={render_mode!r} is not one of "
                              f"{self.metadata['render_modes']}")
         self.render_mode = render_mode
+        self.base_config = self.config
+        """The config as made (with its ``variants``); ``config`` is the episode's car."""
+        self._variants = self.config.variant_configs()
+        self._cores: dict[int, core.Core] = {}
         self._core = core.Core(self.config, 1)
+        if self._variants:
+            self._use_variant(0)
         self.car = self._core.car
         self.observation_names, self.observation_space, self.action_space = \
             car_spaces(self.config, self._core.obs_table)
@@ -232,6 +238,8 @@ class HPSQuarterCarEnv(gym.Env[np.ndarray, Any]):
             ValueError: An unknown option or an invalid road.
         """
         super().reset(seed=seed)
+        if self._variants:
+            self._use_variant(int(self.np_random.integers(len(self._variants))))
         sampler = self._sampler
         if options:
             unknown = sorted(set(options) - {"road"})
@@ -245,9 +253,21 @@ class HPSQuarterCarEnv(gym.Env[np.ndarray, Any]):
         info["road"] = self.road.to_dict()
         info["reference_acceleration"] = 1.0 / float(self._core.work[0, core.Work.INV_AREF])
         info["reference_tire_load"] = 1.0 / float(self._core.work[0, core.Work.INV_FREF])
+        if self._variants:
+            info["variant"] = dict(self.base_config.variants[self._variant])
         if self.render_mode == "human":
             self.render()
         return obs, info
+
+    def _use_variant(self, k: int) -> None:
+        """Run the car of ``variants[k]`` from now on (its buffers kept for later episodes)."""
+        if k not in self._cores:
+            self._cores[k] = core.Core(self._variants[k], 1)
+        self._variant = k
+        self._core = self._cores[k]
+        self.config = self._variants[k]
+        self.car = self._core.car
+        self._row = self._core.out[:, 0]
 
     def step(self, action: Any) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
         """Advance one control interval with the commanded opening ``action``.

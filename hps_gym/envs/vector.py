@@ -76,6 +76,11 @@ class HPSQuarterCarVectorEnv(VectorEnv):
             raise ValueError(f"render_mode={render_mode!r} is not one of "
                              f"{self.metadata['render_modes']}")
         self.config = EnvConfig.coerce(config, **kwargs)
+        if self.config.variants:
+            raise ConfigError(
+                "variants: the native vector env runs one car model for all its cars; use "
+                "gym.make_vec(..., vectorization_mode='sync') (single envs, each drawing a "
+                "variant per episode) or one vector env per variant")
         if max_episode_steps is not None and max_episode_steps != self.config.n_steps:
             raise ConfigError(
                 f"max_episode_steps={max_episode_steps!r} disagrees with the episode of "

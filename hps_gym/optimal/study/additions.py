@@ -34,12 +34,12 @@ __all__ = ["add_agents", "load_agents"]
 
 def load_agents(spec: str) -> dict[str, Any]:
     """Agents by name or path, through the registered agent loaders
-    (:func:`hps_gym.analysis.evaluate.agent_policy`): {NAME: policy}.
+    (:func:`hps_gym.analysis.main_job.agent_policy`): {NAME: policy}.
 
     Raises:
         SystemExit: An agent no loader has.
     """
-    from hps_gym.analysis.evaluate import agent_policy
+    from hps_gym.analysis.main_job import agent_policy
 
     out = {}
     for n in (n.strip() for n in spec.split(",") if n.strip()):

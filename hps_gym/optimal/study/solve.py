@@ -51,7 +51,7 @@ def _row(case: Case, controller: str, ret: float, **extra: Any) -> dict[str, Any
 def validation_best_law(plant: str) -> str:
     """The plant's best law on the validation roads (its gains file): the "best law"
     column, never chosen on these episodes."""
-    from hps_gym.analysis.evaluate import best_law
+    from hps_gym.analysis.main_job import best_law
 
     return best_law(plant)
 

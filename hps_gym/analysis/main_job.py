@@ -19,13 +19,15 @@ import argparse
 import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from hps_gym.analysis import rollout, suite
+from hps_gym.analysis.candidates import CandidateError, load_candidate
 from hps_gym.analysis.rollout import Policy
 
-__all__ = ["agent_policy", "classical_policies", "evaluate", "main"]
+__all__ = ["JobResult", "agent_policy", "classical_policies", "evaluate", "main", "run_job"]
 
 DEFAULT_AGENTS = ("sensors-v2", "preview-v2", "td3-long")
 """The shipped agents the main job evaluates (when an entry point can load them)."""
@@ -136,72 +138,14 @@ def classical_policies(plant: str, keys: Sequence[str] | None = None,
     return out
 
 
-def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = None
-                 ) -> Policy | None:
-    """A :class:`Policy` for an agent, or None (with a message) when no loader has it.
+def agent_policy(spec: str, loaders: Sequence[Callable[..., Any]] | None = None, **options: Any
+                 ) -> Policy:
+    """A :class:`Policy` for an agent spec (:func:`hps_gym.analysis.candidates.load_candidate`).
 
-    Args:
-        spec: An agent name or a path, handed to each loader in turn.
-        loaders: ``load(spec) -> object with predict`` callables (default: the
-            registered agent loaders, :func:`hps_gym.plugins.agent_loaders`).
+    Raises:
+        CandidateError: Nothing could load it.
     """
-    from hps_gym import plugins
-
-    if loaders is None:
-        loaders = []
-        for name, load in sorted(plugins.agent_loaders().items()):
-            try:
-                loaders.append(load())
-            except Exception as err:  # noqa: BLE001 - a broken plug-in skips, named
-                _note(f"agent loader {name!r} failed to import: {err}")
-    if not loaders:
-        _note(f"agent {spec!r}: no agent loader is installed (entry points "
-              f"{plugins.AGENT_LOADERS!r}; the agents extra provides one); skipping")
-        return None
-    errors = []
-    for load in loaders:
-        try:
-            obj = load(spec)
-        except Exception as err:  # noqa: BLE001 - the next loader may know the agent
-            errors.append(f"{type(err).__name__}: {err}")
-            continue
-        if obj is not None and callable(getattr(obj, "predict", None)):
-            name = Path(spec).name or spec
-            kwargs = dict(getattr(obj, "env_kwargs", None) or {})
-            knows, payloads = _agent_knows(obj, kwargs)
-            kwargs.pop("reward", None)
-            kwargs.pop("plant", None)
-            return Policy(f"agent:{name}", f"agent {name}", lambda env, o=obj: _fresh(o),
-                          env_kwargs=kwargs, knows=knows, kind="agent",
-                          trained_payloads=payloads)
-    _note(f"agent {spec!r} could not be loaded ({'; '.join(errors)}); skipping")
-    return None
-
-
-def _fresh(policy: Any) -> Any:
-    """The policy with its observation history (if it keeps one) forgotten: every group
-    of episodes starts from rest."""
-    reset = getattr(policy, "reset", None)
-    if callable(reset):
-        reset()
-    return policy
-
-
-def _agent_knows(obj: Any, kwargs: Mapping[str, Any]) -> tuple[str, bool]:
-    """(``knows`` text, trained on randomised payloads) of an agent: its own
-    ``describe()`` (what it observes and was trained on, from its files) when it has one,
-    else what its env keywords say it observes, with its training unknown."""
-    describe = getattr(obj, "describe", None)
-    if callable(describe):
-        d = describe()
-        return d.knows, bool(d.trained_payloads)
-    sees = "full state" if kwargs.get("observation", "sensors") == "full" else "sensors"
-    text = f"{sees} (from its env keywords); its training is not recorded"
-    reward = kwargs.get("reward")
-    if reward:
-        items = ", ".join(f"{k} {v}" for k, v in dict(reward).items())
-        text += f"; its env keywords name another reward ({items})"
-    return text, False
+    return load_candidate(spec, loaders=loaders, **options)
 
 
 def scenarios(quick: bool = False, seeds: int | None = None,
@@ -245,35 +189,38 @@ def default_jobs(n_plants: int) -> int:
     return max(1, min(n_plants, cpus or 1))
 
 
-def evaluate(policies: Callable[[str], Sequence[Policy]], out: str | Path,
-             plants: Sequence[str] | None = None, quick: bool = False,
-             seeds: int | None = None, families: Sequence[str] = suite.ALL_FAMILIES,
-             n_threads: int = 1, plots: bool = True, command: str = "hps-gym evaluate",
-             progress: bool = True, frontier: bool = True, jobs: int | None = None) -> Path:
-    """Run the main job and write the report.
+@dataclass(frozen=True)
+class JobResult:
+    """The rollouts of a main job: every episode row (sweep rows included), per plant its
+    wall and CPU time [s], the job's wall time [s] and its worker processes."""
+
+    rows: list[dict[str, Any]]
+    plant_times: dict[str, tuple[float, float]]
+    wall_time: float
+    jobs: int
+
+
+def run_job(policies: Callable[[str], Sequence[Policy]], plants: Sequence[str] | None = None,
+            quick: bool = False, seeds: int | None = None,
+            families: Sequence[str] = suite.ALL_FAMILIES, n_threads: int = 1,
+            progress: bool = True, frontier: bool = True, jobs: int | None = None
+            ) -> JobResult:
+    """The rollouts of the main job (no file written).
 
     Args:
         policies: ``policies(plant)`` -> the policies of that plant (passive first).
-        out: Output folder (``OUT/evaluation.md``, ``OUT/summary.csv``, figures).
         plants: Plants to evaluate (default: every plant the env offers).
-        quick: The CI subset of every family.
+        quick: The quick subset of every family (:func:`hps_gym.analysis.suite.evaluation_suite`).
         seeds: Seeds per scenario.
         families: Families to run.
         n_threads: Threads of each vector env.
-        plots: Draw the figures.
-        command: The command line, quoted in the report.
         progress: Progress lines on stderr.
         frontier: Run the fixed-opening sweep (the frontier gains need it).
         jobs: Worker processes, one plant each (None: :func:`default_jobs`; 1 runs
             everything in this process). Workers are forked, so ``policies`` need
             not be picklable.
-
-    Returns:
-        The path of the Markdown report.
     """
     import multiprocessing
-
-    from hps_gym.analysis import report
 
     plants = list(plants or rollout.plants())
     jobs = default_jobs(len(plants)) if jobs is None else max(1, min(int(jobs), len(plants)))
@@ -286,13 +233,30 @@ def evaluate(policies: Callable[[str], Sequence[Policy]], out: str | Path,
             results = pool.map(_run_plant, plants, chunksize=1)
     else:
         results = [_run_plant(p) for p in plants]
-    wall = time.perf_counter() - t0
-    rows = [r for _, rr, _, _ in results for r in rr]
-    times = {p: (t, c) for p, _, t, c in results}
+    return JobResult([r for _, rr, _, _ in results for r in rr],
+                     {p: (t, c) for p, _, t, c in results}, time.perf_counter() - t0, jobs)
+
+
+def evaluate(policies: Callable[[str], Sequence[Policy]], out: str | Path,
+             plants: Sequence[str] | None = None, quick: bool = False,
+             seeds: int | None = None, families: Sequence[str] = suite.ALL_FAMILIES,
+             n_threads: int = 1, plots: bool = True, command: str = "hps-gym evaluate",
+             progress: bool = True, frontier: bool = True, jobs: int | None = None) -> Path:
+    """Run the main job (:func:`run_job`) and write the report; returns its path.
+
+    ``plots``: draw the figures; ``command``: the command line quoted in the report; the
+    other arguments are :func:`run_job`'s.
+    """
+    from hps_gym.analysis import report
+
+    plants = list(plants or rollout.plants())
+    res = run_job(policies, plants, quick, seeds, families, n_threads, progress, frontier,
+                  jobs)
     pols = {p: list(policies(p)) for p in plants}
-    return report.write(out, rows, pols, command=command, wall_time=wall, plant_times=times,
-                        quick=quick, plots=plots, fingerprint=suite.suite_fingerprint(),
-                        jobs=jobs)
+    return report.write(out, res.rows, pols, command=command, wall_time=res.wall_time,
+                        plant_times=res.plant_times, quick=quick, plots=plots,
+                        fingerprint=suite.suite_fingerprint(), jobs=res.jobs,
+                        frontier=frontier)
 
 
 def _parse(argv: Sequence[str]) -> argparse.Namespace:
@@ -309,13 +273,24 @@ def _parse(argv: Sequence[str]) -> argparse.Namespace:
     p.add_argument("--controllers", default=None,
                    help="comma-separated controller keys (default: best_passive and every "
                         f"law: {','.join(LAWS)}); passive is always the reference")
-    p.add_argument("--agent", action="append", default=None, metavar="NAME_OR_PATH",
-                   help="an agent to evaluate (repeatable), loaded through the registered "
-                        f"agent loaders (default: {', '.join(DEFAULT_AGENTS)})")
+    p.add_argument("--agent", action="append", default=None, metavar="SPEC",
+                   help="an agent to evaluate (repeatable): a shipped name, an exported "
+                        "folder, an SB3 .zip, an rl-baselines3-zoo log folder or "
+                        f"module:callable (default: {', '.join(DEFAULT_AGENTS)})")
+    p.add_argument("--vecnormalize", default=None, metavar="FILE",
+                   help="with an SB3 .zip: its saved VecNormalize (default: a "
+                        "vecnormalize.pkl beside the zip)")
+    p.add_argument("--agent-env-kwargs", default=None, type=_mapping, metavar="YAML",
+                   help="what the agents observe, when their files do not say: env keywords "
+                        "as a YAML/JSON mapping, e.g. '{observation: full}' ('{}': the "
+                        "default sensors)")
     p.add_argument("--no-agent", action="store_true", help="evaluate no agent")
-    p.add_argument("--quick", action="store_true", help="a small subset of every family (CI)")
-    p.add_argument("--seeds", type=int, default=None,
-                   help=f"seeds per scenario (1-{suite.N_SEEDS})")
+    p.add_argument("--quick", action="store_true",
+                   help="a small subset of every family, no frontier sweep, the best fixed "
+                        "opening and the best law only (scores a candidate in about a "
+                        "minute; the report says so)")
+    p.add_argument("--seeds", type=int, default=None, choices=range(1, suite.N_SEEDS + 1),
+                   metavar=f"1-{suite.N_SEEDS}", help="seeds per scenario")
     p.add_argument("--families", default=",".join(suite.ALL_FAMILIES),
                    help="comma-separated families (sine,bump,iso,heldout)")
     p.add_argument("--threads", type=int, default=1, help="threads of each vector env")
@@ -327,6 +302,19 @@ def _parse(argv: Sequence[str]) -> argparse.Namespace:
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     return p.parse_args(list(argv))
+
+
+def _mapping(text: str) -> dict[str, Any]:
+    """A YAML (or JSON) mapping from the command line."""
+    import yaml
+
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise argparse.ArgumentTypeError(f"not YAML: {err}") from None
+    if not isinstance(value, dict):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a mapping")
+    return value
 
 
 def _choices(text: str, valid: Sequence[str], what: str) -> list[str]:
@@ -351,18 +339,27 @@ def main(argv: Sequence[str] | None = None) -> int:
         _choices(args.controllers, CONTROLLER_KEYS, "controller(s)")
     agents: list[Policy] = []
     if not args.no_agent:
+        options = {k: v for k, v in (("vecnormalize", args.vecnormalize),
+                                     ("env_kwargs", args.agent_env_kwargs)) if v is not None}
         for spec in (args.agent or DEFAULT_AGENTS):
-            pol = agent_policy(spec)
-            if pol is not None:
-                agents.append(pol)
+            try:
+                agents.append(load_candidate(spec, **options))
+            except CandidateError as err:
+                print(f"hps-gym evaluate: {err}", file=sys.stderr)
+                return 2
+    if args.quick and keys is None:
+        keys = ["best_passive", "best_law"]
 
     def policies(plant: str) -> list[Policy]:
-        return [*classical_policies(plant, keys, args.gains, extras=keys is None), *agents]
+        ks = None if keys is None else [best_law(plant, args.gains) if k == "best_law" else k
+                                         for k in keys]
+        return [*classical_policies(plant, ks, args.gains, extras=args.controllers is None
+                                    and not args.quick), *agents]
 
     command = " ".join(["hps-gym evaluate", *argv])
     path = evaluate(policies, args.out, plants, args.quick, args.seeds, families, args.threads,
-                    not args.no_plots, command, not args.quiet, not args.no_frontier,
-                    args.jobs)
+                    not args.no_plots, command, not args.quiet,
+                    not (args.no_frontier or args.quick), args.jobs)
     print(f"Report: {Path(path).resolve()}")
     return 0
 
