@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import math
 import pickle
+import sys
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -29,6 +30,8 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from hps_gym.files import atomic_write
+
+from .updates import gradient_updates
 
 __all__ = ["CURVE_FIELDS", "VALIDATION_ROADS", "TrainingCallback",
            "plot_curves", "rollout_metrics", "save_model_atomic", "validation_scenarios"]
@@ -47,14 +50,16 @@ VALIDATION_ROADS: tuple[dict[str, Any], ...] = (
     {"type": "iso8608", "class": "D", "speed": 8.5, "seed": 70002},
     {"type": "iso8608", "class": "E", "speed": 5.5, "seed": 70003},
 )
-"""Validation roads (not the evaluation suite's: other frequencies, speeds and seeds). The two
-low-frequency sines (near the body resonance) were added in the second iteration, after the
-first showed that without them validation could not see stop contacts there."""
+"""Validation roads of ``eval.scenarios: validation`` (not the evaluation suite's: other
+frequencies, speeds and seeds); the two low-frequency sines sit near the body resonance,
+where stop contacts happen."""
 
 CURVE_FIELDS = ("timesteps", "wall_time_s", "train_episode_reward", "val_reward",
                 "val_wk_ratio", "val_tire_ratio", "val_stop_time_s", "steps_per_s",
-                "val_objective")
-"""Columns of the run's ``curves.csv``."""
+                "val_objective", "gradient_updates", "updates_per_s", "update_to_data")
+"""Columns of the run's ``curves.csv``: every validation's figures, the env steps and
+gradient updates so far (:func:`agents.updates.gradient_updates`), their rates over this
+session and the update-to-data ratio (updates per env step)."""
 
 
 # --- atomic files (hps_gym.files.atomic_write) ---------------------------------------
@@ -197,7 +202,7 @@ class TrainingCallback(BaseCallback):
                  checkpoint_freq: int, save_checkpoint: Callable[[str], None],
                  wall_offset: float = 0.0, deterministic: bool = True,
                  best_reward: float = -math.inf,
-                 on_validation: Sequence[ValidationHook] = ()) -> None:
+                 on_validation: Sequence[ValidationHook] = (), echo: bool = False) -> None:
         super().__init__()
         self.run_dir = Path(run_dir)
         self.scenarios = scenarios
@@ -208,6 +213,7 @@ class TrainingCallback(BaseCallback):
         self.deterministic = deterministic
         self.best_reward = best_reward
         self.on_validation = tuple(on_validation)
+        self.echo = echo
         self.passive: dict[str, np.ndarray] | None = None
         self._stack: Any = None
         self._t0 = 0.0
@@ -272,6 +278,17 @@ class TrainingCallback(BaseCallback):
                                  / max(1e-9, time.perf_counter() - self._t0), 1),
             "val_objective": float(np.mean(objective_score(m["reward"], p["reward"]))),
         }
+        updates = gradient_updates(self.model, self.num_timesteps)
+        session = updates - gradient_updates(self.model, self._step0)
+        row["gradient_updates"] = updates
+        row["updates_per_s"] = round(session / max(1e-9, time.perf_counter() - self._t0), 1)
+        row["update_to_data"] = round(updates / max(1, self.num_timesteps), 4)
+        if self.echo:
+            print(f"hps-gym train: {row['timesteps']:,} steps, {row['wall_time_s']:.0f} s "
+                  f"({row['steps_per_s']:,.0f} steps/s, {updates:,} gradient updates, "
+                  f"{row['updates_per_s']:,.0f}/s, {row['update_to_data']:.3f} per step); "
+                  f"validation objective {row['val_objective']:+.2f} %",
+                  file=sys.stderr, flush=True)
         append_curve(self.run_dir / "curves.csv", row)
         for key in ("val_reward", "val_wk_ratio", "val_tire_ratio", "val_stop_time_s",
                     "val_objective"):

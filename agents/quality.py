@@ -29,6 +29,8 @@ from typing import Any
 
 import numpy as np
 
+from hps_gym.cli import plain
+
 PLANTS = ("paper", "field")
 BAR_NAME = "laws.json"
 
@@ -207,7 +209,7 @@ def agent_table(report_dir: Path) -> str:
 def main(argv: Sequence[str] | None = None, prog: str = "python scripts/time_to_quality.py"
          ) -> int:
     """Write the bar, the time-to-quality table and figure (or print ``--summary``)."""
-    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog=prog, description=plain(__doc__.split("\n")[0]))
     ap.add_argument("--runs", nargs="*", type=Path, default=[], help="training run folders")
     ap.add_argument("--out", type=Path, default=None, help="output folder")
     ap.add_argument("--summary", type=Path, default=None, metavar="REPORT_DIR",

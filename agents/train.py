@@ -47,6 +47,8 @@ from typing import Any
 
 import yaml
 
+from hps_gym.cli import plain
+
 from .config import ConfigError, TrainConfig, load_config, variant_kwargs
 
 __all__ = ["main", "parse_args", "train"]
@@ -54,10 +56,12 @@ __all__ = ["main", "parse_args", "train"]
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
     """The command-line arguments."""
-    p = argparse.ArgumentParser(prog="hps-gym train", description=__doc__.split("\n")[0],
+    p = argparse.ArgumentParser(prog="hps-gym train", description=plain(__doc__.split("\n")[0]),
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--config", help="a shipped config by name (ppo, sac, td3: configs/) or a "
-                                    "zoo-style YAML file")
+    from .config import config_names
+
+    p.add_argument("--config", help="a shipped config by name (" + ", ".join(config_names())
+                   + ": configs/) or a zoo-style YAML file")
     p.add_argument("--seed", type=int, default=None, help="seed (default: the config's)")
     p.add_argument("--total-timesteps", type=int, default=None,
                    help="training budget in env steps (default: the config's n_timesteps)")
@@ -255,7 +259,8 @@ def _sigterm_to_interrupt() -> None:
 
 def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool = False,
           argv: list[str] | None = None,
-          callbacks: Sequence[Callable[[dict[str, Any]], None]] = ()) -> dict[str, Any]:
+          callbacks: Sequence[Callable[[dict[str, Any]], None]] = (),
+          echo: bool = False) -> dict[str, Any]:
     """Train (or resume) one run; returns its summary.
 
     Args:
@@ -267,6 +272,9 @@ def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool 
         callbacks: Functions called with each validation row (``curves.csv`` columns),
             e.g. the tuning objective's pruning hook; an exception they raise stops
             the training and propagates.
+        echo: A progress line on stderr at every validation (when there is no progress
+            bar): steps, steps/s, gradient updates and their rate, the validation
+            objective.
 
     Raises:
         KeyboardInterrupt: after saving a checkpoint, when interrupted.
@@ -296,7 +304,8 @@ def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool 
     scenarios = validation_scenarios(variant_kwargs(cfg), cfg.eval["scenarios"], cfg.env_kwargs)
     callback = TrainingCallback(run_dir, scenarios, cfg.eval["freq"], cfg.checkpoint_freq, ckpt,
                                 wall_offset=wall0, deterministic=cfg.eval["deterministic"],
-                                best_reward=best0, on_validation=callbacks)
+                                best_reward=best0, on_validation=callbacks,
+                                echo=echo and not progress)
     ckpt.callback = callback
     remaining = max(0, cfg.n_timesteps - done0)
     _sigterm_to_interrupt()
@@ -409,7 +418,7 @@ def main(argv: list[str] | None = None) -> int:
         _write_yaml(run_dir / "config.yml", cfg.to_file_dict())
     try:
         summary = train(cfg, run_dir, resume=args.resume is not None,
-                        progress=_progress(cfg, args.no_progress), argv=argv)
+                        progress=_progress(cfg, args.no_progress), argv=argv, echo=True)
     except KeyboardInterrupt:
         return 130
     if args.export is not None:

@@ -30,6 +30,8 @@ from typing import Any
 
 import numpy as np
 
+from hps_gym.cli import plain
+
 __all__ = ["POLICIES", "enumerate_roads", "evaluate", "format_rows", "main", "run_baselines"]
 
 POLICIES: tuple[tuple[str, float], ...] = (("passive", 0.0), ("fully open", 1.0),
@@ -172,7 +174,7 @@ def _write_atomic(path: Path, text: str) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Print (and with ``--out`` write) the trivial policies' returns."""
     parser = argparse.ArgumentParser(prog="hps-gym baselines",
-                                     description=__doc__.splitlines()[0])
+                                     description=plain(__doc__.splitlines()[0]))
     parser.add_argument("--config", type=Path, action="append", default=[],
                         help="a YAML config's env_kwargs instead of the default env "
                              "(repeatable)")

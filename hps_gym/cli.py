@@ -24,6 +24,7 @@ another package named ``agents`` is installed.
 from __future__ import annotations
 
 import importlib
+import re
 import sys
 
 COMMANDS = {
@@ -41,6 +42,16 @@ COMMANDS = {
     "train": ("hps_gym_agents.train", "train a Stable-Baselines3 agent (extra: agents)"),
     "tune": ("hps_gym_agents.tune", "Optuna study over hyperparameters (extra: agents)"),
 }
+
+
+def plain(text: str) -> str:
+    """Docstring text for a terminal: ``x`` and :role:`x` markup reduced to x.
+
+    >>> plain("``hps-gym list``: see :func:`~hps_gym.listing.main`")
+    'hps-gym list: see hps_gym.listing.main'
+    """
+    text = re.sub(r"``([^`]+)``", r"\1", text)
+    return re.sub(r":[a-z]+:`~?([^`]+)`", r"\1", text)
 
 
 def _usage() -> str:

@@ -20,6 +20,8 @@ from collections.abc import Iterable, Mapping
 from importlib import metadata
 from typing import Any
 
+from hps_gym.cli import plain
+
 __all__ = ["CATALOG_GROUP", "format_sections", "main", "matches", "sections"]
 
 CATALOG_GROUP = "hps_gym.catalog"
@@ -131,7 +133,8 @@ def matches(title: str, query: str) -> bool:
 
 def main(argv: list[str] | None = None) -> int:
     """Print the listing (or the sections whose titles start with the given words)."""
-    parser = argparse.ArgumentParser(prog="hps-gym list", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="hps-gym list",
+                                     description=plain(__doc__.splitlines()[0]))
     parser.add_argument("section", nargs="*", help="only sections whose title starts with this")
     args = parser.parse_args(argv)
     found = sections()

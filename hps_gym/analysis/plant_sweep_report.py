@@ -26,6 +26,7 @@ from hps_gym.analysis.plant_sweep import (
     sensitivity,
     sweep_all,
 )
+from hps_gym.cli import plain
 from hps_gym.files import write_atomic
 
 __all__ = ["figures", "main", "report"]
@@ -196,7 +197,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "python scripts/field_sw
     Returns:
         0.
     """
-    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog=prog, description=plain(__doc__.split("\n\n")[0]))
     ap.add_argument("--out", default="docs/field-plant.md")
     ap.add_argument("--quick", action="store_true", help="one seed, three families (a check)")
     args = ap.parse_args(argv)

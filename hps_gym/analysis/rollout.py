@@ -265,7 +265,7 @@ def run(policies: Sequence[Policy], scenarios: Sequence[Scenario], plant: str = 
     """
     rows: list[dict[str, Any]] = []
     t0 = time.perf_counter()
-    for pol in policies:
+    for k, pol in enumerate(policies, start=1):
         t1 = time.perf_counter()
         for (axle, load, duration), idx in _groups(scenarios).items():
             group = [scenarios[i] for i in idx]
@@ -275,9 +275,17 @@ def run(policies: Sequence[Policy], scenarios: Sequence[Scenario], plant: str = 
             rows += [{"controller": pol.key, "label": pol.label, **_ids(s, plant), **r}
                      for s, r in zip(group, res)]
         if progress:
-            _note(f"{plant}: {pol.label:<34} {len(scenarios):>4} episodes "
-                  f"{time.perf_counter() - t1:6.1f} s (total {time.perf_counter() - t0:6.1f} s)")
+            total = time.perf_counter() - t0
+            _note(f"{plant}: [{k}/{len(policies)}] {pol.label:<34} {len(scenarios):>4} episodes "
+                  f"{time.perf_counter() - t1:6.1f} s (total {total:6.1f} s, "
+                  f"{_eta(total, k, len(policies))})")
     return rows
+
+
+def _eta(elapsed: float, done: int, total: int) -> str:
+    """``about N s left`` from the mean time per finished item."""
+    left = elapsed / done * (total - done) if done else math.nan
+    return "done" if done >= total else f"about {left:.0f} s left"
 
 
 SWEEP_INSIDE = 13
@@ -324,9 +332,11 @@ def sweep(scenarios: Sequence[Scenario], plant: str = "paper", n_threads: int = 
     by_range: dict[tuple, list[float]] = {}
     for d, valve in sweep_openings():
         by_range.setdefault(tuple(sorted(valve.items())), []).append(d)
+    groups = _groups(scenarios)
+    n_parts, part = len(by_range) * len(groups), 0
     for valve_items, ds in by_range.items():
         valve = dict(valve_items)
-        for (axle, load, duration), idx in _groups(scenarios).items():
+        for (axle, load, duration), idx in groups.items():
             group = [scenarios[i] for i in idx]
             extra = dict(valve)
             if valve:
@@ -343,6 +353,12 @@ def sweep(scenarios: Sequence[Scenario], plant: str = "paper", n_threads: int = 
                 rows.append({"controller": "sweep", "label": "fixed opening",
                              "diameter": ds[j // len(group)], "inside": not valve,
                              **_ids(s, plant), **r})
+            part += 1
+            if progress:
+                elapsed = time.perf_counter() - t0
+                _note(f"{plant}: frontier sweep [{part}/{n_parts}] {len(ds)} openings x "
+                      f"{len(group)} episodes ({axle} {load}, {duration:g} s) "
+                      f"{elapsed:6.1f} s, {_eta(elapsed, part, n_parts)}")
     if progress:
         _note(f"{plant}: frontier sweep, {len(sweep_openings())} openings x {len(scenarios)} "
               f"episodes {time.perf_counter() - t0:6.1f} s")

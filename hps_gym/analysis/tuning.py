@@ -48,6 +48,7 @@ from scipy import optimize
 
 from hps_gym import controllers
 from hps_gym.analysis import rollout, statistics, suite
+from hps_gym.cli import plain
 from hps_gym.files import write_atomic
 
 # law key -> (gains section, parameter names, bounds in search space, grid points per
@@ -216,7 +217,7 @@ def _yaml(result: dict[str, Any], previous: dict[str, Any] | None, plant: str) -
 
 def main(argv: Sequence[str] | None = None, prog: str = "hps-gym tune-laws") -> int:
     """Run the tuning and write the gains file of each plant."""
-    p = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog=prog, description=plain(__doc__.split("\n")[0]))
     p.add_argument("--plant", default="all",
                    help=f"plant to tune, or 'all' (valid: {', '.join(rollout.plants())})")
     p.add_argument("--only", default=",".join(LAWS),

@@ -48,6 +48,7 @@ from hps_gym.bench.report import render_benchmarks, render_plants
 from hps_gym.bench.single import bench_single
 from hps_gym.bench.startup import bench_first_step
 from hps_gym.bench.vector import VECTOR_SIZES, bench_vector
+from hps_gym.cli import plain
 from hps_gym.files import write_atomic
 
 __all__ = ["DOC", "PLANTS_DOC", "TRAINING_MODULE", "main"]
@@ -62,7 +63,7 @@ TRAINING_MODULE = "hps_gym_agents.throughput"
 
 def _parser(prog: str) -> argparse.ArgumentParser:
     """The options of the command (``prog`` names it in the usage line)."""
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog=prog, description=plain(__doc__.split("\n\n")[0]))
     parser.add_argument("--quick", action="store_true", help="short run, no doc written")
     parser.add_argument("--no-write", action="store_true", help="do not write the doc")
     parser.add_argument("--sizes", type=int, nargs="*", default=list(VECTOR_SIZES))

@@ -17,6 +17,7 @@ import numpy as np
 
 from hps_gym import params, physics, roads
 from hps_gym.bench.markdown import table
+from hps_gym.cli import plain
 from hps_gym.files import write_atomic
 from hps_gym.reference import rms_error, simulate_reference
 
@@ -211,7 +212,7 @@ def main(argv: Sequence[str] | None = None,
     Returns:
         0.
     """
-    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog=prog, description=plain(__doc__.split("\n\n")[0]))
     ap.add_argument("--out", default="docs/integrator.md")
     args = ap.parse_args(argv)
     rows = accuracy()

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from hps_gym.cli import plain
 from hps_gym.optimal.study.additions import add_agents, load_agents
 from hps_gym.optimal.study.cases import FIGURE_SCENARIO, cases
 from hps_gym.optimal.study.figure import figure_caption, figure_histories, write_figure
@@ -36,7 +37,7 @@ __all__ = ["main"]
 def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> int:
     """Run the study (or its ``--provenance``, ``--add-agents``, ``--horizon-study`` modes);
     ``prog`` is how the command is named in the files it writes."""
-    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog=prog, description=plain(__doc__.split("\n")[0]))
     ap.add_argument("--out", type=Path, default=Path("docs") / "optimal",
                     help="folder of ceiling.md and the figure (default: docs/optimal)")
     ap.add_argument("--data-out", type=Path, default=DATA_OUT,
