@@ -354,3 +354,25 @@ def test_fail_stale_trials_queues_a_dead_workers_seed_again(tmp_path):
     without.ask()
     fail_stale_trials(without)  # no heartbeats: nothing is stale
     assert without.get_trials()[0].state == TrialState.RUNNING
+
+
+def test_interrupted_trial_is_queued_again_once(tmp_path, monkeypatch):
+    """Ctrl-C in a trial fails it and queues one copy; a second interrupt queues no other."""
+    from agents.tune.worker import _retry_interrupted
+
+    monkeypatch.setattr("agents.tune.worker.worker_id", lambda: "me")
+    storage = tune.make_storage(f"sqlite:///{tmp_path / 'int.db'}", heartbeat=None)
+    study = optuna.create_study(study_name=_study_name("interrupt"), storage=storage)
+
+    def objective(trial):
+        trial.set_user_attr("worker", "me")
+        trial.suggest_float("x", -1.0, 1.0)
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        tune.run_worker(study, objective, n_trials=1, max_retry=3)
+    failed, queued = study.get_trials()
+    assert failed.state == TrialState.FAIL and queued.state == TrialState.WAITING
+    assert queued.params == failed.params
+    _retry_interrupted(study, max_retry=3)
+    assert len(study.get_trials()) == 2

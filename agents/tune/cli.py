@@ -110,7 +110,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     objective = make_objective(spec, groups, args.runs_dir, args.seed, name)
     t0 = time.perf_counter()
     try:
-        run_worker(study, objective, args.n_trials, args.timeout, args.max_trials)
+        run_worker(study, objective, args.n_trials, args.timeout, args.max_trials,
+                   max_retry=args.max_retry)
     except KeyboardInterrupt:
         print("hps-gym tune: interrupted; this worker's trial was failed and queued again",
               file=sys.stderr)
@@ -238,7 +239,7 @@ def seeds_main(argv: list[str] | None = None) -> int:
             fail_stale_trials(study)  # a dead worker's seed goes back to the queue now
             if has_waiting(study):
                 run_worker(study, objective, args.n_trials, args.timeout,
-                           callbacks=[stop_when_queue_empty])
+                           callbacks=[stop_when_queue_empty], max_retry=args.max_retry)
             print(leaderboard(study, top=len(seeds)))
         if args.report is not None:
             done = {r["seed"] for r in seed_runs(study)}

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import contextlib
 import copy
 from collections.abc import Callable
 from pathlib import Path
@@ -21,7 +20,8 @@ from .storage import (
 def run_worker(study: Any, objective: Callable[[Any], float], n_trials: int | None = None,
                timeout: float | None = None, max_trials: int | None = None,
                catch: tuple[type[BaseException], ...] = (Exception,),
-               callbacks: list[Callable[[Any, Any], None]] | None = None) -> Any:
+               callbacks: list[Callable[[Any, Any], None]] | None = None,
+               max_retry: int | None = DEFAULT_MAX_RETRY) -> Any:
     """Run trials of ``study`` in this process until a limit is reached.
 
     Args:
@@ -32,6 +32,7 @@ def run_worker(study: Any, objective: Callable[[Any], float], n_trials: int | No
         max_trials: Stop once the whole study has this many COMPLETE + PRUNED trials.
         catch: Exceptions of one trial that fail it without stopping the worker.
         callbacks: Extra Optuna callbacks.
+        max_retry: Times an interrupted trial is queued again in all.
 
     Raises:
         KeyboardInterrupt: after the interrupted trial was marked FAIL and queued again.
@@ -51,28 +52,27 @@ def run_worker(study: Any, objective: Callable[[Any], float], n_trials: int | No
         study.optimize(objective, n_trials=n_trials, timeout=timeout, catch=catch,
                        callbacks=cbs, gc_after_trial=True)
     except KeyboardInterrupt:
-        _retry_interrupted(study)
+        _retry_interrupted(study, max_retry)
         raise
     return study
 
 
-def _retry_interrupted(study: Any) -> None:
-    """Queue again this worker's trial that Ctrl-C/SIGTERM just failed."""
+def _retry_interrupted(study: Any, max_retry: int | None = DEFAULT_MAX_RETRY) -> None:
+    """Queue again this worker's trial that Ctrl-C/SIGTERM just failed.
+
+    A failed trial counts as queued once a later trial names it as the one it retries
+    (Optuna's public ``retried_trial_number``), so a second interrupt queues nothing twice.
+    """
     from optuna.trial import TrialState
 
+    callback = retry_callback(max_retry)
+    trials = study.get_trials(deepcopy=False)
+    retried = {callback.retried_trial_number(t) for t in trials}
     me = worker_id()
-    failed = [t for t in study.get_trials(deepcopy=False, states=(TrialState.FAIL,))
-              if t.user_attrs.get("worker") == me and not t.user_attrs.get("requeued")]
-    if not failed:
-        return
-    trial = failed[-1]
-    storage = study._storage
-    callback = getattr(storage, "heartbeat_stale_trial_callback", None) or \
-        getattr(storage, "failed_trial_callback", None) or \
-        retry_callback(DEFAULT_MAX_RETRY)
-    callback(study, copy.deepcopy(trial))
-    with contextlib.suppress(Exception):
-        storage.set_trial_user_attr(trial._trial_id, "requeued", True)
+    failed = [t for t in trials if t.state == TrialState.FAIL
+              and t.user_attrs.get("worker") == me and t.number not in retried]
+    if failed:
+        callback(study, copy.deepcopy(failed[-1]))
 
 
 def add_worker_args(p: argparse.ArgumentParser) -> None:
