@@ -24,6 +24,9 @@ from hps_gym.optimal.study.files import (
     SCHEDULES_NAME,
     git_version,
     provenance,
+    read_rows,
+    read_schedules,
+    typed,
     write_csv,
     write_meta,
     write_schedules,
@@ -68,6 +71,10 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
                     help="worker processes solving scenarios in parallel (one per core at "
                          "most; each single-threaded; the results are written in scenario "
                          "order)")
+    ap.add_argument("--resume", action="store_true",
+                    help="keep the rows and schedules of --data-out's scenarios that are in "
+                         "this run and solve only the others (an interrupted run goes on; the "
+                         "figure's scenario is always solved, its traces are not stored)")
     ap.add_argument("--horizon-study", default="",
                     help="comma-separated MPC horizons: compare them on the first scenario "
                          "and print a table (no files written)")
@@ -93,19 +100,21 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
     if args.horizon_study:
         horizon_study(todo[0], [int(h) for h in args.horizon_study.split(",")])
         return 0
-    rows: list[dict[str, Any]] = []
-    schedules: dict[str, np.ndarray] = {}
+    rows, schedules = _resumed(args.data_out, todo) if args.resume else ([], {})
+    order = {c.name: i for i, c in enumerate(todo)}
+    todo = [c for c in todo if c.name not in schedules]
     figure_data = None
     t0 = time.perf_counter()
     for i, (case, case_rows, data, wall) in enumerate(
             solve_all(todo, args.horizon, not args.no_mpc, agents, args.jobs)):
-        rows += case_rows
+        rows = sorted(rows + case_rows, key=lambda r: order[r["scenario"]])
         if case.name == FIGURE_SCENARIO or figure_data is None:
             figure_data = (case, data)
         c = next(r for r in case_rows if r["controller"] == "ceiling")
         print(f"[{i + 1}/{len(todo)}] {case.name}: ceiling {c['episode_return']:.3f} "
               f"({wall:.0f} s)", flush=True)
         schedules[case.name] = data["schedule"]
+        schedules = dict(sorted(schedules.items(), key=lambda kv: order[kv[0]]))
         write_csv(args.data_out / CSV_NAME, rows)
         write_schedules(args.data_out / SCHEDULES_NAME, schedules)
         write_meta(args.data_out / META_NAME, command.strip(), version, len(schedules))
@@ -123,3 +132,15 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
                    caption=caption)
     return 0
 
+
+def _resumed(data_out: Path, todo: Sequence[Any]) -> tuple[list[dict[str, Any]],
+                                                            dict[str, np.ndarray]]:
+    """The rows and schedules of ``data_out`` for the scenarios of ``todo`` solved there
+    (all but the figure's): what ``--resume`` keeps."""
+    keep = {c.name for c in todo} - {FIGURE_SCENARIO}
+    if not (data_out / CSV_NAME).is_file():
+        return [], {}
+    schedules = {k: v for k, v in read_schedules(data_out / SCHEDULES_NAME).items()
+                 if k in keep}
+    rows = [typed(r) for r in read_rows(data_out / CSV_NAME) if r["scenario"] in schedules]
+    return rows, schedules
