@@ -141,13 +141,14 @@ def provenance(markdown: str) -> dict[str, Any]:
 
 def git_version() -> str:
     """The commit of the checkout the package runs from (with a note when hps_gym or
-    scripts have uncommitted changes), or ``"unknown"`` outside a git checkout."""
+    scripts have uncommitted changes; the package data, which runs write, does not count),
+    or ``"unknown"`` outside a git checkout."""
     try:
         head = subprocess.run(["git", "-C", str(REPO), "rev-parse", "HEAD"], check=True,
                               capture_output=True, text=True).stdout.strip()
         dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--",
-                                "hps_gym", "scripts"], check=True, capture_output=True,
-                               text=True).stdout.strip()
+                                "hps_gym", "scripts", ":(exclude)hps_gym/data"], check=True,
+                               capture_output=True, text=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return head + (" (with uncommitted changes)" if dirty else "")
