@@ -59,6 +59,8 @@ OFFLINE: dict[str, str] = {
     "best_constant": "Best constant opening of each episode (offline 1-D scan)",
     "mpc_preview": "MPC with road preview (full state, offline)",
     "mpc_flat": "MPC without preview (full state, offline)",
+    "sqp_preview": "Fast MPC with road preview (Gauss-Newton SQP, full state, offline)",
+    "sqp_flat": "Fast MPC without preview (Gauss-Newton SQP, full state, offline)",
     "ceiling": "Ceiling (offline optimum)",
 }
 """Controllers of the committed results that the main job does not run, with labels."""

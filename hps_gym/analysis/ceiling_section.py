@@ -25,7 +25,8 @@ MPC_KNOWS = (
     "reset from a passive run over the whole episode's road, and scale their NLP's states "
     "by the magnitudes of a full passive rollout of the episode: information about the "
     "episode's future that a controller on a truck does not have (the no-preview MPC "
-    "included).")
+    "included). The fast MPC rows solve the same problem with a few Gauss-Newton QPs per "
+    "step (no NLP scaling; the same reward scales).")
 """What the committed MPC rows are given (``hps_gym.optimal.mpc``), stated in the report."""
 
 
@@ -40,7 +41,7 @@ def _ceiling_controllers(pols: Sequence[Any]) -> list[tuple[str, str]]:
         out.append(("best_passive", f"{labels['best_passive']} (tuned on the training roads)"))
     if best is not None:
         out.append((best, f"{labels[best]} (the best law on the validation roads)"))
-    out += [(k, cl.OFFLINE[k]) for k in ("mpc_preview", "mpc_flat")]
+    out += [(k, cl.OFFLINE[k]) for k in ("mpc_preview", "mpc_flat", "sqp_preview", "sqp_flat")]
     return out + [(p.key, p.label) for p in pols if p.kind == "agent"]
 
 

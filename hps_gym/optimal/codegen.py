@@ -25,10 +25,11 @@ import subprocess
 import sys
 import tempfile
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["CFLAGS", "cache_dir", "compiled_nlpsol", "compiler"]
+__all__ = ["CFLAGS", "cache_dir", "compiled_function", "compiled_nlpsol", "compiler"]
 
 CFLAGS = ("-O1", "-fPIC", "-shared")
 """Flags of the compile. -O1: a 2 s episode's NLP (24 MB of C) compiles in about 1 minute
@@ -76,6 +77,39 @@ def _build(source: Path, target: Path, cc: str) -> None:
         raise
 
 
+def _library(name: str, write: Callable[[str], None], what: str) -> Path | None:
+    """The cached shared library of the C that ``write(filename)`` generates in a scratch
+    folder, built when missing; None (with a warning) without a compiler or when the
+    compile fails."""
+    cc = compiler()
+    if cc is None:
+        _warn_once("cc", f"no C compiler (CC or cc) or HPS_GYM_NO_CODEGEN set: the {what} "
+                         "runs on CasADi's virtual machine (slower, same results)")
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        cwd = os.getcwd()
+        os.chdir(tmp)  # CasADi's generators write into the working folder
+        try:
+            write(f"{name}.c")
+        finally:
+            os.chdir(cwd)
+        source = Path(tmp) / f"{name}.c"
+        digest = hashlib.sha256(source.read_bytes() + " ".join(CFLAGS).encode()).hexdigest()
+        target = cache_dir() / f"{name}-{digest[:20]}.so"
+        if not target.is_file():
+            print(f"hps-gym: compiling the {what} {name} ({source.stat().st_size // 1024} kB "
+                  f"of C; once per structure and machine, then cached in {target.parent}) ...",
+                  file=sys.stderr, flush=True)
+            try:
+                _build(source, target, cc)
+            except (OSError, subprocess.CalledProcessError) as err:
+                detail = getattr(err, "stderr", "") or str(err)
+                _warn_once("build", f"compiling the {what} failed ({detail[-300:]}); it runs "
+                                    "on CasADi's virtual machine (slower, same results)")
+                return None
+    return target
+
+
 def compiled_nlpsol(ca: Any, name: str, nlp: dict[str, Any], options: dict[str, Any]
                     ) -> Any:
     """An IPOPT ``nlpsol`` whose functions are compiled C, from the disk cache when built
@@ -89,30 +123,21 @@ def compiled_nlpsol(ca: Any, name: str, nlp: dict[str, Any], options: dict[str, 
         options: ``nlpsol`` options (IPOPT's and CasADi's).
     """
     vm = ca.nlpsol(name, "ipopt", nlp, options)
-    cc = compiler()
-    if cc is None:
-        _warn_once("cc", "no C compiler (CC or cc) or HPS_GYM_NO_CODEGEN set: the NLP runs on "
-                         "CasADi's virtual machine (slower, same results)")
-        return vm
-    with tempfile.TemporaryDirectory() as tmp:
-        cwd = os.getcwd()
-        os.chdir(tmp)  # generate_dependencies writes into the working folder
-        try:
-            vm.generate_dependencies(f"{name}.c", {"with_header": False})
-        finally:
-            os.chdir(cwd)
-        source = Path(tmp) / f"{name}.c"
-        digest = hashlib.sha256(source.read_bytes() + " ".join(CFLAGS).encode()).hexdigest()
-        target = cache_dir() / f"{name}-{digest[:20]}.so"
-        if not target.is_file():
-            print(f"hps-gym: compiling the NLP {name} ({source.stat().st_size // 1024} kB of C; "
-                  "once per structure and machine, then cached in "
-                  f"{target.parent}) ...", file=sys.stderr, flush=True)
-            try:
-                _build(source, target, cc)
-            except (OSError, subprocess.CalledProcessError) as err:
-                detail = getattr(err, "stderr", "") or str(err)
-                _warn_once("build", f"compiling the NLP failed ({detail[-300:]}); it runs on "
-                                    "CasADi's virtual machine (slower, same results)")
-                return vm
-    return ca.nlpsol(name, "ipopt", str(target), options)
+    target = _library(name, lambda f: vm.generate_dependencies(f, {"with_header": False}),
+                      "NLP")
+    return vm if target is None else ca.nlpsol(name, "ipopt", str(target), options)
+
+
+def compiled_function(ca: Any, function: Any) -> Any:
+    """``function`` as compiled C (``Function.generate``, then ``external``), from the disk
+    cache when built before; the function itself, with a warning, when there is no
+    compiler or the compile fails.
+
+    Args:
+        ca: The casadi module.
+        function: A CasADi function (its name names the library).
+    """
+    name = function.name()
+    target = _library(name, lambda f: function.generate(f, {"with_header": False}),
+                      "function")
+    return function if target is None else ca.external(name, str(target))

@@ -177,15 +177,20 @@ class StepModel:
 
     # -- the step ------------------------------------------------------------------
 
-    def _build(self) -> Any:
+    def _symbols(self) -> tuple[Any, Any, Any, Any, Any]:
+        """The step's inputs: state, action, tire road, reward scales, numbers."""
+        ca = self.ca
+        return (ca.SX.sym("x", self.nx), ca.SX.sym("a"),
+                ca.SX.sym("road", 2 * self.nsub + 1, 2),
+                ca.SX.sym("inv", 2),  # 1 / a_ref, 1 / F_ref
+                ca.SX.sym("theta", self.n_theta))
+
+    def _step(self, xs: Any, act: Any, road: Any, inv: Any, th: Any) -> dict[str, Any]:
+        """The step's expressions: next state, the Wk-weighted accelerations of the
+        substeps, the sum of their squares, the travel excess and the tire force."""
         ca, sm = self.ca, self.sm
         nsub = self.nsub
         rate_limit = self.structure[5]
-        xs = ca.SX.sym("x", self.nx)
-        act = ca.SX.sym("a")
-        road = ca.SX.sym("road", 2 * nsub + 1, 2)
-        inv = ca.SX.sym("inv", 2)  # 1 / a_ref, 1 / F_ref
-        th = ca.SX.sym("theta", self.n_theta)
         p, c, sos = self._split(th)
         h = c["h"]
         hh = 0.5 * h
@@ -193,6 +198,7 @@ class StepModel:
         zb, za, vb, va, area = (xs[i] for i in range(N_PHYS))
         filt = xs[N_PHYS:]
         aw2 = 0.0
+        aws = []
         cmd = ca.exp(act * c["log_r"])
         for j in range(nsub):
             d = c["alpha"] * (cmd - area)
@@ -203,6 +209,7 @@ class StepModel:
             r0, r1, r2 = road[2 * j, 1], road[2 * j + 1, 1], road[2 * j + 2, 1]
             ab1, aa1, _ = self._acc(p, ac, (zb, za, vb, va), area, q0, r0)
             aw, filt = self._wk(sos, filt, ab1)
+            aws.append(aw)
             aw2 = aw2 + aw * aw
             vb2, va2 = vb + hh * ab1, va + hh * aa1
             ab2, aa2, _ = self._acc(p, ac, (zb + hh * vb, za + hh * va, vb2, va2), area, q1, r1)
@@ -220,12 +227,47 @@ class StepModel:
         x = zb - za
         u = ca.fmax(x / p[ph.XB], x / p[ph.XR])  # x_b < 0: -x / bump_travel
         e = ca.fmax(0.0, (u - c["onset"]) / (1.0 - c["onset"]))
-        terms = ca.vertcat(-c["w_comfort"] * (aw2 / nsub) * inv[0] ** 2,
+        return {"x_next": ca.vertcat(zb, za, vb, va, area, filt), "aws": aws, "aw2": aw2,
+                "e": e, "ft": ft, "c": c}
+
+    def _build(self) -> Any:
+        ca = self.ca
+        xs, act, road, inv, th = self._symbols()
+        st = self._step(xs, act, road, inv, th)
+        c, aw2, e, ft = st["c"], st["aw2"], st["e"], st["ft"]
+        terms = ca.vertcat(-c["w_comfort"] * (aw2 / self.nsub) * inv[0] ** 2,
                            -c["w_travel"] * e * e,
                            -c["w_tire_load"] * (ft * inv[1]) ** 2)
-        x_next = ca.vertcat(zb, za, vb, va, area, filt)
-        return ca.Function("hps_step", [xs, act, road, inv, th], [x_next, terms, aw, ft],
+        return ca.Function("hps_step", [xs, act, road, inv, th],
+                           [st["x_next"], terms, st["aws"][-1], ft],
                            ["x", "a", "road", "inv", "theta"], ["x_next", "terms", "aw", "ft"])
+
+    def residual_function(self) -> Any:
+        """The step in least-squares form, with its derivatives (for Gauss-Newton).
+
+        The step's reward terms are minus the sum of squares of ``r``: the Wk-weighted
+        acceleration of each substep times ``sqrt(w_comfort / substeps) / a_ref``, the
+        travel excess times ``sqrt(w_travel)``, the tire force times
+        ``sqrt(w_tire_load) / F_ref``.
+
+        Returns:
+            ``hps_step_lin(x, a, road, inv, theta) -> (x_next, r, A, B, Cx, Cu)`` with
+            ``A = d x_next / d x``, ``B = d x_next / d a``, ``Cx = d r / d x`` and
+            ``Cu = d r / d a``.
+        """
+        ca = self.ca
+        xs, act, road, inv, th = self._symbols()
+        st = self._step(xs, act, road, inv, th)
+        c = st["c"]
+        wc = ca.sqrt(c["w_comfort"] / self.nsub) * inv[0]
+        r = ca.vertcat(*[wc * aw for aw in st["aws"]], ca.sqrt(c["w_travel"]) * st["e"],
+                       ca.sqrt(c["w_tire_load"]) * inv[1] * st["ft"])
+        xn = st["x_next"]
+        return ca.Function("hps_step_lin", [xs, act, road, inv, th],
+                           [xn, r, ca.jacobian(xn, xs), ca.jacobian(xn, act),
+                            ca.jacobian(r, xs), ca.jacobian(r, act)],
+                           ["x", "a", "road", "inv", "theta"],
+                           ["x_next", "r", "A", "B", "Cx", "Cu"])
 
     def _wk(self, sos: Any, z: Any, x: Any) -> tuple[Any, Any]:
         """One sample through the Wk sections (transposed direct form II, as

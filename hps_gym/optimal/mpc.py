@@ -1,11 +1,18 @@
 """Full-state nonlinear MPC of the valve, with or without a road preview.
 
-At every control step :class:`MPC` solves the multiple-shooting problem of
+At every control step :class:`MPC` optimises the multiple-shooting problem of
 :mod:`hps_gym.optimal.nlp` over ``horizon`` steps from the plant's current
 state, plays the first action and keeps the rest of the plan as the warm
 start of the next step (shifted by one step). The model is the smoothed copy
 of the env's equations (:mod:`hps_gym.optimal.model`); the objective is the
 env's own reward over the horizon, with the episode's reward scales.
+
+Two solvers of the same problem:
+
+* ``solver="ipopt"`` (default): IPOPT to convergence at every step (:data:`MPC_IPOPT`),
+  the accurate reference and the solver of the committed ceiling study's MPC rows;
+* ``solver="sqp"``: the fast MPC, a few Gauss-Newton QPs per step warm-started from the
+  last plan (:mod:`hps_gym.optimal.sqp`: compiled linearisation, condensed QP, qrqp).
 
 What it knows (label it so in any comparison):
 
@@ -29,10 +36,14 @@ import numpy as np
 from hps_gym.optimal.model import Smoothing, StepModel
 from hps_gym.optimal.nlp import ShootingProblem
 from hps_gym.optimal.scenario import N_PHYS, model_state, rollout, scenario_of
+from hps_gym.optimal.sqp import GaussNewtonSQP
 
 MPC_IPOPT: dict[str, Any] = {"ipopt.max_iter": 60, "ipopt.tol": 1e-5,
                              "ipopt.acceptable_tol": 1e-3, "ipopt.acceptable_iter": 3}
 """IPOPT options of the receding-horizon solves (over the shooting defaults)."""
+
+SOLVERS = ("ipopt", "sqp")
+"""The solvers of :class:`MPC`."""
 
 
 class MPC:
@@ -44,8 +55,13 @@ class MPC:
         horizon: Prediction horizon [control steps].
         preview: True: the road over the horizon is known; False: flat beyond now.
         smoothing: Widths of the smoothed model.
-        ipopt_options: Extra IPOPT options over :data:`MPC_IPOPT`.
-        compiled: Solve with the NLP compiled to C (:mod:`hps_gym.optimal.codegen`).
+        ipopt_options: Extra IPOPT options over :data:`MPC_IPOPT` (``solver="ipopt"``).
+        compiled: Evaluate the model as compiled C (:mod:`hps_gym.optimal.codegen`).
+        solver: ``"ipopt"`` (converged NLP per step) or ``"sqp"`` (a few QPs per step).
+        qpsol: The QP solver of ``"sqp"`` (:data:`hps_gym.optimal.sqp.QP_SOLVERS`).
+        iterations: QP iterations per step of ``"sqp"`` (1: the real-time iteration).
+        regularisation: Levenberg-Marquardt damping of ``"sqp"``'s QP (relative to its
+            Hessian's largest diagonal entry).
     """
 
     key = "mpc"
@@ -53,7 +69,11 @@ class MPC:
 
     def __init__(self, env: Any, horizon: int = 20, preview: bool = True,
                  smoothing: Smoothing | None = None,
-                 ipopt_options: dict[str, Any] | None = None, compiled: bool = False) -> None:
+                 ipopt_options: dict[str, Any] | None = None, compiled: bool | None = None,
+                 solver: str = "ipopt", qpsol: str = "qrqp", iterations: int = 3,
+                 regularisation: float = 0.1) -> None:
+        if solver not in SOLVERS:
+            raise ValueError(f"solver={solver!r} is not one of {list(SOLVERS)}")
         if int(horizon) != horizon or horizon < 1:
             raise ValueError(f"horizon={horizon!r} must be a positive integer (control steps)")
         base = getattr(env, "unwrapped", env)
@@ -63,14 +83,19 @@ class MPC:
         self.env = env
         self.horizon = int(horizon)
         self.preview = bool(preview)
-        self.key = "mpc_preview" if self.preview else "mpc_flat"
-        self.label = f"MPC ({'preview' if self.preview else 'no preview'}, " \
-                     f"{self.horizon} steps)"
+        self.solver = solver
+        what = "preview" if self.preview else "flat"
+        self.key = f"mpc_{what}" if solver == "ipopt" else f"sqp_{what}"
+        self.label = f"MPC ({'SQP' if solver == 'sqp' else 'IPOPT'}, " \
+                     f"{'preview' if self.preview else 'no preview'}, {self.horizon} steps)"
         self.smoothing = smoothing
         self.options = dict(MPC_IPOPT, **(ipopt_options or {}))
-        self.compiled = bool(compiled)
-        self.problem: ShootingProblem | None = None
+        self.compiled = (solver == "sqp") if compiled is None else bool(compiled)
+        self.qpsol, self.sqp_iterations = qpsol, int(iterations)
+        self.regularisation = float(regularisation)
+        self.problem: ShootingProblem | GaussNewtonSQP | None = None
         self.solve_times: list[float] = []
+        self.step_times: list[float] = []
         self.iterations: list[int] = []
         self.statuses: list[str] = []
         self._road_key: Any = None
@@ -81,11 +106,21 @@ class MPC:
     def _start_episode(self, key: Any) -> None:
         sc = scenario_of(self.env, extra_steps=self.horizon + 1)
         self.scenario = sc
-        if self.problem is None:
-            model = StepModel(sc, self.smoothing)
-            passive = rollout_scale(sc)
-            self.problem = ShootingProblem(model, self.horizon, passive, self.options,
-                                           compiled=self.compiled)
+        model = StepModel(sc, self.smoothing)
+        prob = self.problem
+        if prob is None or prob.model.structure != model.structure:
+            if self.solver == "sqp":
+                prob = GaussNewtonSQP(model, self.horizon, compiled=self.compiled,
+                                      qpsol=self.qpsol, iterations=self.sqp_iterations,
+                                      regularisation=self.regularisation)
+            else:
+                prob = ShootingProblem(model, self.horizon, rollout_scale(sc), self.options,
+                                       compiled=self.compiled)
+        else:  # the solver is parametric in the numbers: swap in this episode's car
+            prob.model = model
+            if isinstance(prob, ShootingProblem):
+                prob.scale = rollout_scale(sc)
+        self.problem = prob
         self._road_key = key
         self._plan = None
 
@@ -102,21 +137,32 @@ class MPC:
         """Model state and last action from a :class:`~hps_gym.envs.quarter_car.PlantState`."""
         return model_state(ps, self.env.unwrapped.a_passive), ps.last_action
 
-    def _warm_start(self, x0: np.ndarray) -> np.ndarray:
-        prob = self.problem
-        assert prob is not None
+    def _shifted_plan(self, x0: np.ndarray, a_prev: float, windows: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
+        """The warm start: the last plan shifted by one step (x0 first). At an episode's
+        start: for IPOPT x0 at every node (the committed study's start), for the SQP the
+        model run from x0 with the centre opening held (its one QP step needs a plan near
+        the dynamics)."""
+        if self._plan is None and self.solver == "ipopt":
+            return np.repeat(x0[None], self.horizon + 1, axis=0), np.zeros(self.horizon)
         if self._plan is None:
-            states = np.repeat(x0[None], self.horizon + 1, axis=0)
-            return prob.pack(states, np.zeros(self.horizon))
+            model = self.problem.model  # type: ignore[union-attr]
+            inv = [self.scenario.inv_a_ref, self.scenario.inv_f_ref]
+            states = [x0]
+            for w in windows:
+                states.append(np.asarray(model.function(states[-1], 0.0, w, inv,
+                                                        model.theta)[0]).ravel())
+            return np.array(states), np.zeros(self.horizon)
         states, actions = self._plan
-        states = np.vstack([x0, states[2:], states[-1:]])
-        actions = np.concatenate([actions[1:], actions[-1:]])
-        return prob.pack(states, actions)
+        return (np.vstack([x0, states[2:], states[-1:]]),
+                np.concatenate([actions[1:], actions[-1:]]))
 
     # -- the controller -------------------------------------------------------------
 
     def plan(self) -> tuple[np.ndarray, float]:
-        """Solve from the env's current state: (planned actions (horizon,), solve time [s])."""
+        """Optimise from the env's current state: (planned actions (horizon,), solver
+        time [s]). The whole call's time is appended to :attr:`step_times`."""
+        t_call = time.perf_counter()
         base = self.env.unwrapped
         ps = base.plant_state()
         k = ps.step
@@ -127,16 +173,29 @@ class MPC:
         assert prob is not None
         x0, a_prev = self._state(ps)
         sc = self.scenario
-        p = prob.params(x0, a_prev, self._windows(k), (sc.inv_a_ref, sc.inv_f_ref))
+        windows = self._windows(k)
+        inv = np.array([sc.inv_a_ref, sc.inv_f_ref])
+        states, actions = self._shifted_plan(x0, a_prev, windows)
         t0 = time.perf_counter()
-        sol = prob.solve(self._warm_start(x0), p, x0)
+        if isinstance(prob, GaussNewtonSQP):
+            road = np.concatenate(list(windows), axis=1)
+            step = prob.step(x0, a_prev, road, inv, states, actions)
+            plan, iters, status = (step.states, step.actions), prob.iterations, \
+                ("QP_Succeeded" if step.qp_success else "QP_Failed")
+            finite = bool(np.all(np.isfinite(step.actions)) and np.all(np.isfinite(step.states)))
+        else:
+            p = prob.params(x0, a_prev, windows, (sc.inv_a_ref, sc.inv_f_ref))
+            sol = prob.solve(prob.pack(states, actions), p, x0)
+            plan, iters, status = (sol.states, sol.actions), sol.iterations, sol.status
+            finite = bool(np.all(np.isfinite(sol.w)))
         wall = time.perf_counter() - t0
-        if np.all(np.isfinite(sol.w)):
-            self._plan = (sol.states, sol.actions)
+        if finite:
+            self._plan = plan
         actions = self._plan[1] if self._plan is not None else np.zeros(self.horizon)
         self.solve_times.append(wall)
-        self.iterations.append(sol.iterations)
-        self.statuses.append(sol.status)
+        self.iterations.append(iters)
+        self.statuses.append(status)
+        self.step_times.append(time.perf_counter() - t_call)
         return actions, wall
 
     def predict(self, observation: Any, state: Any = None, episode_start: Any = None,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -26,10 +26,10 @@ from hps_gym.optimal.study.files import (
     write_csv,
     write_meta,
 )
-from hps_gym.optimal.study.solve import AGENT_PREFIX, agent_row, run_agent
+from hps_gym.optimal.study.solve import AGENT_PREFIX, agent_row, fast_mpc_row, run_agent
 from hps_gym.optimal.study.tables import write_markdown
 
-__all__ = ["add_agents", "load_agents"]
+__all__ = ["FAST_MPC", "add_agents", "add_fast_mpc", "load_agents"]
 
 
 def load_agents(spec: str) -> dict[str, Any]:
@@ -78,6 +78,47 @@ def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, vers
         SystemExit: Missing files, a scenario without its passive, best fixed or ceiling
             row, or an agent whose env scores the passive strut differently.
     """
+    def rows_of(case: Any, j_p: float, j_b: float, j_c: float) -> list[tuple[dict, Any]]:
+        out = []
+        for agent, pol in agents.items():
+            ro = run_agent(case, pol, passive_return=j_p)
+            out.append((agent_row(case, agent, pol, ro, j_p, j_b, j_c), ro))
+        return out
+
+    _add_rows(data, out, rows_of, [AGENT_PREFIX + a for a in agents], command, version,
+              horizon, mpc)
+
+
+FAST_MPC = ("sqp_preview", "sqp_flat")
+"""The fast MPC's rows (:func:`add_fast_mpc`)."""
+
+
+def add_fast_mpc(data: Path, out: Path, command: str, version: str, horizon: int) -> None:
+    """Add (or replace) the fast MPC's rows (:data:`FAST_MPC`: Gauss-Newton SQP, with and
+    without preview, the committed horizon) in the results folder ``data`` and rewrite
+    ``out/ceiling.md`` and its figure; the ceiling is not solved again.
+
+    Raises:
+        SystemExit: As :func:`add_agents`.
+    """
+    from hps_gym.optimal.scenario import make_scenario
+
+    def rows_of(case: Any, j_p: float, j_b: float, j_c: float) -> list[tuple[dict, Any]]:
+        sc = make_scenario(case.env_kwargs, case.road)
+        return [fast_mpc_row(case, sc, preview, h, j_p, j_b, j_c) for preview in (True, False)]
+
+    h = _mpc_horizon([typed(r) for r in read_rows(data / CSV_NAME)], horizon)
+    _add_rows(data, out, rows_of, list(FAST_MPC), command, version, horizon, True,
+              figure=False)
+
+
+def _add_rows(data: Path, out: Path, rows_of: Callable[..., list[tuple[dict, Any]]],
+              replaced: Sequence[str], command: str, version: str, horizon: int, mpc: bool,
+              figure: bool = True) -> None:
+    """Replace the controllers ``replaced`` of every scenario of ``data`` by the rows
+    ``rows_of(case, J_passive, J_best_constant, J_ceiling)`` gives ((row, rollout) pairs),
+    record the addition and rewrite the markdown, and the figure with the added
+    controllers' traces (``figure=False``: the figure and its caption stay as they are)."""
     raw = read_rows(data / CSV_NAME)
     meta_path = data / META_NAME
     meta = json.loads(meta_path.read_text()) if meta_path.is_file() else {}
@@ -90,7 +131,7 @@ def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, vers
         by_scenario.setdefault(r["scenario"], []).append(r)
     figure_name = FIGURE_SCENARIO if FIGURE_SCENARIO in by_scenario else next(iter(by_scenario))
     new: dict[str, list[dict[str, Any]]] = {}
-    agent_hist: dict[str, Any] = {}
+    added_hist: dict[str, Any] = {}
     for i, (name, rs) in enumerate(by_scenario.items()):
         by = {r["controller"]: typed(r) for r in rs}
         missing = [c for c in ("passive", "best_constant", "ceiling") if c not in by]
@@ -99,14 +140,12 @@ def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, vers
         case = case_of(rs[0])
         j_p, j_b, j_c = (by[c]["episode_return"] for c in ("passive", "best_constant",
                                                             "ceiling"))
-        for agent, pol in agents.items():
-            ro = run_agent(case, pol, passive_return=j_p)
-            new.setdefault(name, []).append(agent_row(case, agent, pol, ro, j_p, j_b, j_c))
-            if name == figure_name:
-                agent_hist[AGENT_PREFIX + agent] = ro.signals
+        pairs = rows_of(case, j_p, j_b, j_c)
+        new[name] = [row for row, _ in pairs]
+        if name == figure_name:
+            added_hist.update({row["controller"]: ro.signals for row, ro in pairs})
         print(f"[{i + 1}/{len(by_scenario)}] {name}: " + ", ".join(
             f"{r['controller']} {r['episode_return']:.3f}" for r in new[name]), flush=True)
-    replaced = {AGENT_PREFIX + a for a in agents}
     merged: list[dict[str, Any]] = []
     for name, rs in by_scenario.items():
         keep = [r for r in rs if r["controller"] not in replaced]
@@ -114,19 +153,24 @@ def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, vers
         merged += keep[:k] + new[name] + keep[k:]
     write_csv(data / CSV_NAME, merged)
     additions = _merge_additions(meta.get("additions", []), {
-        "controllers": sorted(replaced, key=list(replaced).index), "command": command,
-        "code_version": version})
+        "controllers": list(replaced), "command": command, "code_version": version})
     n = meta.get("scenarios", len(by_scenario))
     write_meta(meta_path, meta["command"], meta["code_version"], n, additions)
     rows = [typed(r) for r in merged]
     horizon = _mpc_horizon(rows, horizon)
-    by = {r["controller"]: r for r in rows if r["scenario"] == figure_name}
-    case = case_of(by["ceiling"])
-    hist, law, dt = replay_histories(case, by, schedules[figure_name], horizon if mpc else None)
-    hist = figure_histories({**hist, **agent_hist}, law)
-    figure = "ceiling_time_histories.png"
-    write_figure(out / figure, hist, dt, f"{case.name}, {case.duration:g} s", law)
+    figure_file = "ceiling_time_histories.png"
     md = out / "ceiling.md"
+    if figure:
+        by = {r["controller"]: r for r in rows if r["scenario"] == figure_name}
+        case = case_of(by["ceiling"])
+        hist, law, dt = replay_histories(case, by, schedules[figure_name],
+                                         horizon if mpc else None)
+        hist = figure_histories({**hist, **added_hist}, law)
+        write_figure(out / figure_file, hist, dt, f"{case.name}, {case.duration:g} s", law)
+        caption = figure_caption(case, hist, law)
+    else:
+        old = md.read_text().splitlines() if md.is_file() else []
+        caption = next((x for x in old if x.startswith("Time histories of")), "")
     wall = None
     if md.is_file():
         p = provenance(md.read_text())
@@ -134,6 +178,4 @@ def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, vers
             wall = p["wall_min"]
     prov = {"command": meta["command"], "version": meta["code_version"], "n_scenarios": n,
             "wall_min": wall}
-    write_markdown(md, rows, prov, horizon, figure, data, additions,
-                   figure_caption(case, hist, law))
-
+    write_markdown(md, rows, prov, horizon, figure_file, data, additions, caption)

@@ -61,16 +61,38 @@ COMPILED = {"on": True}
 turns it off)."""
 
 
-def run_mpc(scenario: Any, preview: bool, horizon: int) -> tuple[Any, Any]:
-    """Exact-env episode of full-state MPC: (rollout, the MPC with its solve times)."""
+def run_mpc(scenario: Any, preview: bool, horizon: int, solver: str = "ipopt"
+            ) -> tuple[Any, Any]:
+    """Exact-env episode of full-state MPC (``solver``: ``"ipopt"``, the committed rows
+    ``mpc_*``, or ``"sqp"``, the fast MPC's ``sqp_*``): (rollout, the MPC with its
+    times)."""
     from hps_gym.optimal.mpc import MPC
     from hps_gym.optimal.scenario import rollout
 
     env = scenario.make_env()
-    mpc = MPC(env, horizon=horizon, preview=preview, compiled=COMPILED["on"])
+    mpc = MPC(env, horizon=horizon, preview=preview, compiled=COMPILED["on"], solver=solver)
     ro = rollout(scenario, policy=lambda obs: mpc.predict(obs)[0], env=env)
     env.close()
     return ro, mpc
+
+
+def fast_mpc_row(case: Case, scenario: Any, preview: bool, horizon: int, j_p: float,
+                 j_b: float, j_c: float) -> tuple[dict[str, Any], Any]:
+    """The fast MPC's row ``sqp_preview`` or ``sqp_flat`` of one scenario with its
+    yardsticks and the latency of a control step (the whole ``predict``: p50, p99 and max
+    after the first step, which builds the solver); and its rollout."""
+    ro, m = run_mpc(scenario, preview, horizon, solver="sqp")
+    steps = np.asarray(m.step_times[1:]) * 1e3
+    note = (f"horizon {horizon} steps; Gauss-Newton SQP, {m.sqp_iterations} QPs per step; "
+            f"step p50 {np.percentile(steps, 50):.2f} ms, p99 {np.percentile(steps, 99):.2f} "
+            f"ms, max {steps.max():.2f} ms")
+    if ro.episode_return > j_c:
+        note += "; above the ceiling (re-solve to re-optimise from it)"
+    rtf = float(np.mean(m.step_times)) / scenario.config.dt
+    return _row(case, m.key, ro.episode_return, **yardstick_columns(ro.episode_return, j_p,
+                                                                     j_b, j_c),
+                solve_time_s=float(np.mean(m.step_times)), real_time_factor=rtf,
+                iterations=float(m.sqp_iterations), note=note), ro
 
 
 def agent_kwargs(case: Case, policy: Any) -> dict[str, Any]:

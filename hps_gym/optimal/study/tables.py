@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -20,7 +21,8 @@ __all__ = ["TABLE_COLUMNS", "agent_controllers", "family_means", "summary_table"
 
 
 TABLE_COLUMNS = (("best_constant", "best fixed"), ("best_law", "best law"),
-                 ("mpc_preview", "MPC preview"), ("mpc_flat", "MPC no preview"))
+                 ("mpc_preview", "MPC preview"), ("mpc_flat", "MPC no preview"),
+                 ("sqp_preview", "fast MPC preview"), ("sqp_flat", "fast MPC no preview"))
 """Controllers of the summary tables (then the agents), with their column labels."""
 
 
@@ -66,8 +68,10 @@ def summary_table(rows: list[dict[str, Any]]) -> list[str]:
     ``hps_gym.analysis.ceiling.MIN_HEADROOM_PCT`` %."""
     from hps_gym.analysis.ceiling import MIN_HEADROOM_PCT
 
-    cols = list(TABLE_COLUMNS) + [(a, a.replace(AGENT_PREFIX, "agent ", 1))
-                                  for a in agent_controllers(rows)]
+    present = {str(r["controller"]) for r in rows}
+    cols = [(c, label) for c, label in TABLE_COLUMNS
+            if c in ("best_constant", "best_law") or c in present]
+    cols += [(a, a.replace(AGENT_PREFIX, "agent ", 1)) for a in agent_controllers(rows)]
     keys = [c for c, _ in cols]
     labels = " | ".join(label for _, label in cols)
     means = family_means(rows, ["passive", *keys, "ceiling"])
@@ -186,14 +190,44 @@ def write_markdown(path: Path, rows: list[dict[str, Any]], prov: dict[str, Any],
         lines.append(f"| {r['scenario']} | {r['solve_time_s']:.0f} | "
                      f"{r['note'].split(';')[0]} | {cell('mpc_preview')} | {cell('mpc_flat')} |")
     lines += ["", "RTF: mean MPC solve time per control step over the 10 ms control interval "
-              "(1 = real time; IPOPT on one core of a shared 2-core machine, no code "
-              "generation). The ceiling's solve time covers every start (passive, best fixed, "
-              "best law) and the replays.", "",
+              "(1 = real time; IPOPT on one core of a shared 2-core machine). The ceiling's "
+              "solve time covers every start (passive, best fixed, best law) and the "
+              "replays."]
+    lines += _fast_mpc_table(rows)
+    lines += ["",
               "Per-scenario rows, every classical law and the solver statistics of every "
               f"start: {_data_link(path, data / CSV_NAME)}."]
     if figure:
         lines += ["", f"![time histories]({figure})", "", caption]
     _atomic_write(path, "\n".join(lines) + "\n")
+
+
+LATENCY = re.compile(r"step p50 (?P<p50>[\d.]+) ms, p99 (?P<p99>[\d.]+) ms, max (?P<max>[\d.]+) ms")
+"""The latency a fast-MPC row's note records."""
+
+
+def _fast_mpc_table(rows: Sequence[dict[str, Any]]) -> list[str]:
+    """The fast MPC's latency per scenario (from its rows' notes), when it has rows."""
+    fast = [r for r in rows if str(r["controller"]).startswith("sqp")]
+    if not fast:
+        return []
+    lines = ["", "## Fast MPC: latency of a control step", "",
+             "The whole `predict` call of the Gauss-Newton SQP MPC (`hps_gym.optimal.sqp`: "
+             "linearise the horizon in compiled C, condense, a box QP with qrqp; "
+             f"{fast[0]['iterations']:.0f} iterations per step), after the first step of the "
+             "episode (which builds the solver), on one core of a shared 2-core machine:", "",
+             "| scenario | controller | return | IPOPT MPC return | p50 [ms] | p99 [ms] | "
+             "max [ms] | RTF |", "|" + "---|" * 8]
+    ipopt = {(r["scenario"], r["controller"]): r for r in rows
+             if str(r["controller"]).startswith("mpc")}
+    for r in fast:
+        m = LATENCY.search(str(r["note"]))
+        ref = ipopt.get((r["scenario"], str(r["controller"]).replace("sqp", "mpc", 1)))
+        j_ref = f"{ref['episode_return']:.2f}" if ref is not None else "-"
+        lat = (f"{m['p50']} | {m['p99']} | {m['max']}" if m else "- | - | -")
+        lines.append(f"| {r['scenario']} | {r['controller']} | {r['episode_return']:.2f} | "
+                     f"{j_ref} | {lat} | {r['real_time_factor']:.2f} |")
+    return lines
 
 
 def _data_link(md_path: Path, target: Path) -> str:

@@ -1,0 +1,80 @@
+"""The fast MPC (hps_gym.optimal.sqp): the same problem as the IPOPT MPC, a few QPs a step.
+
+Both run on CasADi's virtual machine here (``compiled=False``: no C compiler needed, the
+same iterates as the compiled code), on two short episodes of the paper plant.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+
+import numpy as np
+import pytest
+
+needs_casadi = pytest.mark.skipif(importlib.util.find_spec("casadi") is None,
+                                  reason="needs the optimal extra (CasADi)")
+
+ROADS = {
+    "sine": {"type": "sine", "frequency": 2.0, "amplitude": 0.05},
+    "bump": {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": 5.0,
+             "start_time": 0.2},
+}
+DURATION = 0.6
+HORIZON = 10
+
+
+def _episode(road: dict, **mpc_kwargs):
+    import gymnasium as gym
+
+    from hps_gym.optimal import MPC
+
+    env = gym.make("HPSQuarterCar-v0", axle="front", load="full", duration=DURATION)
+    mpc = MPC(env, horizon=HORIZON, preview=True, compiled=False, **mpc_kwargs)
+    obs, _ = env.reset(seed=0, options={"road": road})
+    total, done = 0.0, False
+    while not done:
+        a, _ = mpc.predict(obs)
+        obs, r, terminated, truncated, _ = env.step(a)
+        total, done = total + r, terminated or truncated
+    env.close()
+    return mpc, total
+
+
+@needs_casadi
+@pytest.mark.parametrize("road", sorted(ROADS))
+def test_the_fast_mpc_returns_within_2_percent_of_ipopt(road):
+    ipopt, j_ipopt = _episode(ROADS[road], solver="ipopt")
+    sqp, j_sqp = _episode(ROADS[road], solver="sqp")
+    assert sqp.key == "sqp_preview" and ipopt.key == "mpc_preview"
+    assert abs(j_sqp - j_ipopt) <= 0.02 * abs(j_ipopt), (j_sqp, j_ipopt)
+    steps = round(DURATION / 0.01)
+    assert len(sqp.solve_times) == len(sqp.step_times) == steps
+    assert set(sqp.statuses) == {"QP_Succeeded"}
+
+
+@needs_casadi
+def test_the_fast_mpc_rejects_bad_arguments():
+    import gymnasium as gym
+
+    from hps_gym.optimal import MPC
+    from hps_gym.optimal.model import StepModel
+    from hps_gym.optimal.scenario import scenario_of
+    from hps_gym.optimal.sqp import GaussNewtonSQP
+
+    env = gym.make("HPSQuarterCar-v0", duration=0.1, road=ROADS["sine"])
+    with pytest.raises(ValueError, match="solver='fast'"):
+        MPC(env, solver="fast")
+    env.reset(seed=0)
+    model = StepModel(scenario_of(env, extra_steps=3))
+    with pytest.raises(ValueError, match="qpsol='nope'"):
+        GaussNewtonSQP(model, 2, compiled=False, qpsol="nope")
+    with pytest.raises(ValueError, match="iterations=0"):
+        GaussNewtonSQP(model, 2, compiled=False, iterations=0)
+
+
+@needs_casadi
+def test_one_iteration_is_a_step_from_the_shifted_plan_within_the_valve_range():
+    sqp, _ = _episode(ROADS["bump"], solver="sqp", iterations=1)
+    states, actions = sqp._plan
+    assert actions.shape == (HORIZON,) and np.all(np.abs(actions) <= 1.0)
+    assert states.shape == (HORIZON + 1, sqp.problem.nx) and np.all(np.isfinite(states))
