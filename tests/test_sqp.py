@@ -78,3 +78,17 @@ def test_one_iteration_is_a_step_from_the_shifted_plan_within_the_valve_range():
     states, actions = sqp._plan
     assert actions.shape == (HORIZON,) and np.all(np.abs(actions) <= 1.0)
     assert states.shape == (HORIZON + 1, sqp.problem.nx) and np.all(np.isfinite(states))
+
+
+@needs_casadi
+def test_the_horizon_study_tables_both_solvers(monkeypatch):
+    from hps_gym.optimal.study import solve
+    from hps_gym.optimal.study.cases import Case
+
+    monkeypatch.setitem(solve.COMPILED, "on", False)
+    lines = solve.horizon_study(Case("paper", "bump-5ms", "front", "full", 0.1), [2, 3],
+                                ["ipopt", "sqp"])
+    rows = [line.split(" | ") for line in lines[3:]]
+    assert [(r[0].lstrip("| "), int(r[1])) for r in rows] == [
+        ("ipopt", 2), ("ipopt", 3), ("sqp", 2), ("sqp", 3)]
+    assert all(float(r[3]) > 0 and float(r[4].rstrip(" |")) > 0 for r in rows)

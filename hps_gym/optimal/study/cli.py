@@ -82,6 +82,9 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
     ap.add_argument("--horizon-study", default="",
                     help="comma-separated MPC horizons: compare them on the first scenario "
                          "and print a table (no files written)")
+    ap.add_argument("--horizon-solvers", default="ipopt",
+                    help="comma-separated MPC solvers of --horizon-study (ipopt, sqp; "
+                         "default: ipopt)")
     args = ap.parse_args(argv)
     COMPILED["on"] = not args.no_compile
     if args.provenance is not None:
@@ -105,7 +108,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
         return 0
     todo = cases(args.all, args.duration, [s for s in args.scenarios.split(",") if s])
     if args.horizon_study:
-        horizon_study(todo[0], [int(h) for h in args.horizon_study.split(",")])
+        horizon_study(todo[0], [int(h) for h in args.horizon_study.split(",")],
+                      [x.strip() for x in args.horizon_solvers.split(",") if x.strip()])
         return 0
     rows, schedules = _resumed(args.data_out, todo) if args.resume else ([], {})
     order = {c.name: i for i, c in enumerate(todo)}

@@ -240,17 +240,22 @@ def solve_all(todo: Sequence[Case], horizon: int, mpc: bool, agents: dict[str, A
         yield from pool.imap(_solve_one, todo, chunksize=1)
 
 
-def horizon_study(case: Case, horizons: Sequence[int]) -> list[str]:
-    """MPC with preview on one scenario at each horizon: return and real-time factor."""
+def horizon_study(case: Case, horizons: Sequence[int], solvers: Sequence[str] = ("ipopt",)
+                  ) -> list[str]:
+    """MPC with preview on one scenario at each horizon and solver (``"ipopt"``, ``"sqp"``):
+    return, mean time per control step and real-time factor."""
     from hps_gym.optimal.scenario import make_scenario
 
     sc = make_scenario(case.env_kwargs, case.road)
     lines = [f"MPC with preview on {case.name}, {case.duration:g} s:",
-             "| horizon [steps] | return | mean solve [s/step] | RTF |", "|---|---|---|---|"]
-    for h in horizons:
-        ro, m = run_mpc(sc, True, h)
-        lines.append(f"| {h} | {ro.episode_return:.3f} | {np.mean(m.solve_times):.3f} | "
-                     f"{m.real_time_factor:.1f} |")
-        print(lines[-1], flush=True)
+             "| solver | horizon [steps] | return | mean time [s/step] | RTF |",
+             "|---|---|---|---|---|"]
+    for solver in solvers:
+        for h in horizons:
+            ro, m = run_mpc(sc, True, h, solver=solver)
+            t = float(np.mean(m.step_times))
+            lines.append(f"| {solver} | {h} | {ro.episode_return:.3f} | {t:.4f} | "
+                         f"{t / sc.config.dt:.2f} |")
+            print(lines[-1], flush=True)
     return lines
 
