@@ -16,7 +16,7 @@ import numpy as np
 CASES = (("paper front full, sine 2 Hz 5 cm", {"axle": "front", "load": "full"},
           {"type": "sine", "frequency": 2.0, "amplitude": 0.05}),
          ("paper front full, bump at 0.3 s", {"axle": "front", "load": "full"},
-          {"type": "half_sine", "start_time": 0.3}),
+          {"type": "half_sine", "speed": 5.0, "start_time": 0.3}),
          ("field rear empty, sine 2 Hz 5 cm", {"axle": "rear", "load": "empty", "plant": "field"},
           {"type": "sine", "frequency": 2.0, "amplitude": 0.05}))
 SETTINGS = ((1, 0.01), (1, 0.1), (1, 1.0), (3, 0.1))

@@ -182,7 +182,8 @@ class MPC:
             step = prob.step(x0, a_prev, road, inv, states, actions)
             plan, iters, status = (step.states, step.actions), prob.iterations, \
                 ("QP_Succeeded" if step.qp_success else "QP_Failed")
-            finite = bool(np.all(np.isfinite(step.actions)) and np.all(np.isfinite(step.states)))
+            finite = step.qp_success and bool(np.all(np.isfinite(step.actions))
+                                              and np.all(np.isfinite(step.states)))
         else:
             p = prob.params(x0, a_prev, windows, (sc.inv_a_ref, sc.inv_f_ref))
             sol = prob.solve(prob.pack(states, actions), p, x0)
@@ -191,7 +192,13 @@ class MPC:
         wall = time.perf_counter() - t0
         if finite:
             self._plan = plan
-        actions = self._plan[1] if self._plan is not None else np.zeros(self.horizon)
+        elif isinstance(prob, GaussNewtonSQP):
+            # play the shifted plan; start the next step afresh from the model's run
+            self._plan = None
+            plan = (states, actions)
+        else:
+            plan = self._plan
+        actions = plan[1] if plan is not None else np.zeros(self.horizon)
         self.solve_times.append(wall)
         self.iterations.append(iters)
         self.statuses.append(status)

@@ -126,14 +126,18 @@ class GaussNewtonSQP:
         us = np.clip(np.asarray(actions, dtype=float), -1.0, 1.0)
         ok, value = True, float("nan")
         for _ in range(self.iterations):
-            du, dx, value, ok = self._qp_step(xs, us, a_prev, road, inv)
+            step = self._qp_step(xs, us, a_prev, road, inv)
+            if step is None:  # a linearisation that is not finite: stop at the last plan
+                ok = False
+                break
+            du, dx, value, ok = step
             us = np.clip(us + du, -1.0, 1.0)
             xs = xs + dx
         return SQPStep(actions=us, states=xs, model_return=value, qp_success=ok,
                        wall_time=time.perf_counter() - t0)
 
     def _qp_step(self, xs: np.ndarray, us: np.ndarray, a_prev: float, road: np.ndarray,
-                 inv: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, bool]:
+                 inv: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, bool] | None:
         n, nx, nr = self.n, self.nx, self.n_res
         out = self.linearise(xs[:n].T, us[None, :], road, inv, self.model.theta)
         x_next, res, a_mat, b_mat, cx, cu = (np.asarray(o) for o in out)
@@ -147,9 +151,14 @@ class GaussNewtonSQP:
         m_all = np.vstack([m_rows, w * d])
         c_all = np.concatenate([c_rows, w * (us - prev)])
         h = m_all.T @ m_all
+        if not (np.all(np.isfinite(h)) and np.all(np.isfinite(c_all))
+                and np.all(np.isfinite(g_mat)) and np.all(np.isfinite(g_vec))):
+            return None
         h[np.diag_indices(n)] += self.regularisation * max(float(np.max(np.diag(h))), 1e-300)
         sol = self.qp(h=h, g=m_all.T @ c_all, lbx=-1.0 - us, ubx=1.0 - us)
         du = np.asarray(sol["x"]).ravel()
+        if not np.all(np.isfinite(du)):
+            return None
         dx = np.vstack([np.zeros(nx), (g_mat @ du + g_vec).reshape(n, nx)])
         value = -float(np.sum((m_all @ du + c_all) ** 2))
         return du, dx, value, bool(self.qp.stats().get("success", False))
