@@ -1,4 +1,4 @@
-"""The fast MPC's settings against IPOPT: return and step latency on three 1 s episodes.
+"""The fast MPC's settings against IPOPT: return and step latency on four 1 s episodes.
 
 Each setting of ``hps_gym.optimal.MPC(solver="sqp")`` (QP iterations per step,
 Levenberg-Marquardt regularisation) on the same episodes as the IPOPT MPC (horizon 20,
@@ -17,6 +17,8 @@ CASES = (("paper front full, sine 2 Hz 5 cm", {"axle": "front", "load": "full"},
           {"type": "sine", "frequency": 2.0, "amplitude": 0.05}),
          ("paper front full, bump at 0.3 s", {"axle": "front", "load": "full"},
           {"type": "half_sine", "speed": 5.0, "start_time": 0.3}),
+         ("paper front full, bump 0.3 m ahead", {"axle": "front", "load": "full"},
+          {"type": "half_sine", "speed": 5.0, "start": 0.3}),
          ("field rear empty, sine 2 Hz 5 cm", {"axle": "rear", "load": "empty", "plant": "field"},
           {"type": "sine", "frequency": 2.0, "amplitude": 0.05}))
 SETTINGS = ((1, 0.01), (1, 0.1), (1, 1.0), (3, 0.1))
