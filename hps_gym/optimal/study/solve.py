@@ -243,17 +243,18 @@ def solve_all(todo: Sequence[Case], horizon: int, mpc: bool, agents: dict[str, A
 def horizon_study(case: Case, horizons: Sequence[int], solvers: Sequence[str] = ("ipopt",)
                   ) -> list[str]:
     """MPC with preview on one scenario at each horizon and solver (``"ipopt"``, ``"sqp"``):
-    return, mean time per control step and real-time factor."""
+    return, median time of a control step (the whole ``predict``, after the first, which
+    builds the solver) and that over the control interval."""
     from hps_gym.optimal.scenario import make_scenario
 
     sc = make_scenario(case.env_kwargs, case.road)
     lines = [f"MPC with preview on {case.name}, {case.duration:g} s:",
-             "| solver | horizon [steps] | return | mean time [s/step] | RTF |",
+             "| solver | horizon [steps] | return | median step [s] | RTF |",
              "|---|---|---|---|---|"]
     for solver in solvers:
         for h in horizons:
             ro, m = run_mpc(sc, True, h, solver=solver)
-            t = float(np.mean(m.step_times))
+            t = float(np.median(m.step_times[1:]))
             lines.append(f"| {solver} | {h} | {ro.episode_return:.3f} | {t:.4f} | "
                          f"{t / sc.config.dt:.2f} |")
             print(lines[-1], flush=True)
