@@ -138,14 +138,17 @@ def classical_policies(plant: str, keys: Sequence[str] | None = None,
     return out
 
 
-def agent_policy(spec: str, loaders: Sequence[Callable[..., Any]] | None = None, **options: Any
-                 ) -> Policy:
-    """A :class:`Policy` for an agent spec (:func:`hps_gym.analysis.candidates.load_candidate`).
+def agent_policy(spec: str, loaders: Sequence[Callable[..., Any]] | None = None,
+                 vecnormalize: str | Path | None = None,
+                 env_kwargs: Mapping[str, Any] | None = None) -> Policy:
+    """A :class:`Policy` for an agent spec (:func:`hps_gym.analysis.candidates.load_candidate`,
+    which takes the same arguments).
 
     Raises:
         CandidateError: Nothing could load it.
     """
-    return load_candidate(spec, loaders=loaders, **options)
+    return load_candidate(spec, vecnormalize=vecnormalize, env_kwargs=env_kwargs,
+                          loaders=loaders)
 
 
 def scenarios(quick: bool = False, seeds: int | None = None,
