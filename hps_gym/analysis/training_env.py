@@ -14,7 +14,7 @@ three evaluation families that are none of the validation, evaluation or held-ou
 * ISO 8608 roads of class C, D or E at 6-14 m/s, a new random profile every episode.
 
 ``tests/test_training_env.py`` checks that no road of this distribution has the shape of
-a validation, evaluation or held-out road, and that ``configs/benchmark.yml`` and the zoo
+a validation, evaluation or held-out road, and that the configs' ``benchmark_env: true`` and the zoo
 configs carry exactly these keywords.
 
 >>> import gymnasium as gym, hps_gym
