@@ -93,7 +93,7 @@ print(f"wheel_check: package data ok (gains {gains_file}, configs {config_names(
 PY
 log "hps-gym evaluate --quick"
 quiet "$work/venv/bin/hps-gym" evaluate --quick --no-plots --quiet --out "$work/report"
-grep -q "Skyhook" "$work/report/evaluation.md"
+grep -q "Best fixed opening" "$work/report/evaluation.md" || { log "the best fixed opening is missing from the report"; exit 1; }
 grep -q "## Against the ceiling" "$work/report/evaluation.md" || { log "the ceiling section is missing from the report"; exit 1; }
 grep -q "| agent " "$work/report/evaluation.md" || { log "the shipped agent is missing from the report"; exit 1; }
 log "hps-gym train --config td3 (by name)"
