@@ -27,7 +27,7 @@ import numpy as np
 import yaml
 
 __all__ = ["PRETRAINED_DIR", "DEFAULT_AGENT", "ExportedPolicy", "FrameStack", "available",
-           "export_policy", "load", "load_pretrained"]
+           "export_policy", "load", "load_pretrained", "write_exported"]
 
 PRETRAINED_DIR = Path(__file__).resolve().parent / "pretrained"
 """Folder of the shipped agents (one sub-folder each)."""
@@ -234,7 +234,7 @@ def actor_layers(model: Any) -> tuple[list[tuple[np.ndarray, np.ndarray]], list[
 
 def export_policy(model: Any, vecnormalize: Any, out_dir: str | Path, env_kwargs: dict[str, Any],
                   meta: dict[str, Any], frame_stack: int = 1) -> Path:
-    """Write ``policy.npz`` and ``agent.yml`` of a trained model into ``out_dir``.
+    """Write ``policy.npz`` and ``agent.yml`` of a trained SB3 model into ``out_dir``.
 
     Args:
         model: The SB3 model.
@@ -247,29 +247,64 @@ def export_policy(model: Any, vecnormalize: Any, out_dir: str | Path, env_kwargs
     Returns:
         The folder.
     """
+    layers, acts, output = actor_layers(model)
+    space = model.action_space
+    norm = vecnormalize is not None and vecnormalize.norm_obs
+    normaliser = None
+    if norm:
+        normaliser = (vecnormalize.obs_rms.mean, vecnormalize.obs_rms.var,
+                      float(vecnormalize.clip_obs), float(vecnormalize.epsilon))
+    return write_exported(out_dir, layers, acts, output, space.low, space.high, normaliser,
+                          env_kwargs, meta, frame_stack)
+
+
+def write_exported(out_dir: str | Path, layers: list[tuple[np.ndarray, np.ndarray]],
+                   activations: list[str], output: str, low: np.ndarray, high: np.ndarray,
+                   normaliser: tuple[np.ndarray, np.ndarray, float, float] | None,
+                   env_kwargs: dict[str, Any], meta: dict[str, Any],
+                   frame_stack: int = 1) -> Path:
+    """Write an exported policy (``policy.npz`` and ``agent.yml``) from its numpy parts.
+
+    Both files are written atomically; :func:`load_exported` reads them back.
+
+    Args:
+        out_dir: Target folder (created).
+        layers: (weight (out, in), bias (out,)) per linear layer.
+        activations: Activation name after each layer.
+        output: ``"tanh"`` or ``"clip"`` (see :class:`ExportedPolicy`).
+        low: Action lower bound.
+        high: Action upper bound.
+        normaliser: (mean, variance, clip, epsilon) of the observation normaliser, or None.
+        env_kwargs: Env keywords the agent runs with (without a road).
+        meta: Extra plain data for ``agent.yml``.
+        frame_stack: Observations the network sees side by side.
+
+    Returns:
+        The folder.
+    """
     from hps_gym.files import atomic_write
 
+    ExportedPolicy(layers, activations, output, None, None, 10.0, 1e-8, low, high, env_kwargs)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    layers, acts, output = actor_layers(model)
     arrays: dict[str, np.ndarray] = {}
     for k, (w, b) in enumerate(layers):
-        arrays[f"w{k}"], arrays[f"b{k}"] = w.astype(np.float32), b.astype(np.float32)
-    space = model.action_space
-    arrays["low"], arrays["high"] = space.low.astype(np.float32), space.high.astype(np.float32)
-    norm = vecnormalize is not None and vecnormalize.norm_obs
-    if norm:
-        arrays["obs_mean"] = vecnormalize.obs_rms.mean.astype(np.float64)
-        arrays["obs_var"] = vecnormalize.obs_rms.var.astype(np.float64)
+        arrays[f"w{k}"] = np.asarray(w, np.float32)
+        arrays[f"b{k}"] = np.asarray(b, np.float32)
+    arrays["low"] = np.asarray(low, np.float32)
+    arrays["high"] = np.asarray(high, np.float32)
+    if normaliser is not None:
+        arrays["obs_mean"] = np.asarray(normaliser[0], np.float64)
+        arrays["obs_var"] = np.asarray(normaliser[1], np.float64)
     with atomic_write(out / "policy.npz") as fh:
         np.savez(fh, **arrays)
     info = {
         "format": 1,
-        "activations": acts,
+        "activations": list(activations),
         "output": output,
-        "normalize_obs": bool(norm),
-        "clip_obs": float(vecnormalize.clip_obs) if norm else 10.0,
-        "epsilon": float(vecnormalize.epsilon) if norm else 1e-8,
+        "normalize_obs": normaliser is not None,
+        "clip_obs": float(normaliser[2]) if normaliser is not None else 10.0,
+        "epsilon": float(normaliser[3]) if normaliser is not None else 1e-8,
         "frame_stack": int(frame_stack),
         "env_kwargs": env_kwargs,
         **meta,
