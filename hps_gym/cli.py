@@ -14,6 +14,7 @@ never imports torch):
                        the SB3 learn loop's throughput (needs [agents])
     hps-gym train      train an SB3 agent from a configs/ file   (needs [agents])
     hps-gym tune       an Optuna study over a configs/ search space (needs [agents])
+    hps-gym distill    DAgger from the fast preview MPC into a policy (needs [agents,optimal])
     hps-gym --version  the installed version
 
 The agents commands import the agents package by its unambiguous name
@@ -41,6 +42,8 @@ COMMANDS = {
               "(docs/benchmarks.md)"),
     "train": ("hps_gym_agents.train", "train a Stable-Baselines3 agent (extra: agents)"),
     "tune": ("hps_gym_agents.tune", "Optuna study over hyperparameters (extra: agents)"),
+    "distill": ("hps_gym_agents.distill.run", "distil the fast preview MPC into a policy by "
+                "DAgger (extras: agents, optimal)"),
 }
 
 

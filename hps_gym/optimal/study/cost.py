@@ -2,7 +2,8 @@
 
 One episode of the same scenario (the paper plant's front strut, full, ISO 8608 class D
 at 12 m/s, 2 s) for each kind: the plant's best law on the validation roads, a shipped
-RL agent, the fast MPC (Gauss-Newton SQP) and the IPOPT MPC, both with preview. Each
+RL agent, the policy distilled from the fast MPC (``hps-gym distill``), the fast MPC
+(Gauss-Newton SQP) and the IPOPT MPC, both with preview. Each
 ``predict`` is timed on its own (the whole call: the agent's observation
 normalisation, the MPC's state read and its solve), beside the env's own ``step`` in
 the same run, the peer that makes the figures comparable across machines.
@@ -24,6 +25,7 @@ __all__ = ["KINDS", "Cost", "measure", "table"]
 ENV_KWARGS = {"plant": "paper", "axle": "front", "load": "full", "duration": 2.0}
 ROAD = {"type": "iso8608", "class": "D", "speed": 12.0, "seed": 0}
 AGENT = "sensors-v2"
+DISTILLED = "distill-preview"
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,9 @@ KINDS = {
                 "what the law reads (its report's `knows`)"),
     "agent": Kind(f"RL agent (`{AGENT}`, an MLP)", "the env's sensors and strut pressure",
                   "no", "none (learned)"),
+    "distilled": Kind(f"distilled MPC (`{DISTILLED}`, an MLP)",
+                      "the env's sensors and strut pressure, the last 4 observations",
+                      "road height 0-0.2 s ahead (5 points)", "none (learned from the MPC)"),
     "sqp": Kind("fast MPC (Gauss-Newton SQP, 3 QPs a step)", "the plant's full state",
                 "the road over 0.2 s", "the env's equations (smoothed), the reward scales"),
     "ipopt": Kind("IPOPT MPC", "the plant's full state", "the road over 0.2 s",
@@ -105,8 +110,8 @@ def _controllers(kinds: Sequence[str]) -> list[tuple[str, str, Callable[[Any], A
             pol = next(p for p in classical_policies(ENV_KWARGS["plant"], [key], extras=False)
                        if p.key == key)
             out.append((kind, pol.label, pol.make, {}, pol.knows))
-        elif kind == "agent":
-            pol = agent_policy(AGENT)
+        elif kind in ("agent", "distilled"):
+            pol = agent_policy(AGENT if kind == "agent" else DISTILLED)
             kw = {k: v for k, v in pol.env_kwargs.items() if k != "reward"}
             out.append((kind, pol.label, pol.make, kw, KINDS[kind].model))
         else:

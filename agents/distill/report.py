@@ -1,0 +1,204 @@
+"""``docs/distillation.md``: the distilled agent's recipe, rounds and results, from files.
+
+Every number comes from committed files: the run's records (``config.yml``,
+``curves.csv``, ``summary.yml`` under ``docs/agents/distill/<run>/``), the evaluation's
+``summary.csv`` and ``comparisons.csv`` (``docs/evaluation/``) and the ceiling study's
+``ceiling.csv`` (package data). ``tests/test_distill_doc.py`` checks that the committed
+page is this function's output.
+
+    python -m agents.distill.report   # rewrites docs/distillation.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+__all__ = ["render", "main"]
+
+ROOT = Path(__file__).resolve().parents[2]
+RECORDS = ROOT / "docs" / "agents" / "distill" / "mpc-preview"
+EVALUATION = ROOT / "docs" / "evaluation"
+NAME = "distill-preview"
+FAMILIES = ("sine", "bump", "iso", "heldout", "all")
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    with open(path, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _ceiling_csv() -> Path:
+    from importlib import resources
+
+    return Path(str(resources.files("hps_gym") / "data" / "optimal" / "ceiling.csv"))
+
+
+def _recipe(cfg: dict[str, Any]) -> list[str]:
+    t, f = cfg["teacher"], cfg["fit"]
+    kw = cfg["env_kwargs"]
+    return [
+        f"- **Teacher**: `hps_gym.optimal.MPC(solver=\"{t['solver']}\", preview={t['preview']}, "
+        f"horizon={t['horizon']}, iterations={t['iterations']})`: full state, the road over "
+        "the horizon, the env's own reward.",
+        f"- **Student inputs**: `observation=\"{kw.get('observation')}\"`, "
+        f"`strut_pressure={kw.get('strut_pressure')}`, `preview={kw.get('preview')}` [s], "
+        f"the last {cfg['frame_stack']} observations side by side.",
+        f"- **Student**: an MLP {cfg['net_arch']} (ReLU, tanh output), inputs normalised "
+        "with round 0's mean and variance; behaviour cloning (mean squared action error, "
+        f"Adam, learning rate {f['learning_rate']:g}, batch {f['batch_size']}, "
+        f"{f['epochs']} epochs over the aggregate per round, warm-started).",
+        f"- **Episodes per round**: the benchmark's training road set "
+        f"(`training_scenarios(n_default={cfg['n_default']}, n_iso={cfg['n_iso']}, "
+        f"seed={cfg['road_seed']} + round)`) on plants {cfg['plants']}, each strut, full and "
+        f"empty, {cfg['payload_fraction']:.0%} of them with a payload drawn uniform in "
+        f"[0, 1]; {cfg['duration']:g} s each.",
+        f"- **Mixing**: per round, the probability that a step plays the teacher's action: "
+        f"{cfg['beta']} (DAgger; every visited state is labelled by the teacher).",
+        f"- **Labelling processes**: {cfg['workers']}.",
+    ]
+
+
+def _round_table(curves: list[dict[str, str]]) -> list[str]:
+    plants = [k[len("val_objective_"):] for k in curves[0] if k.startswith("val_objective_")]
+    head = ("| round | beta | labels | teacher played | labelling wall [s] | load | MPC step "
+            "p50 / p99 [ms] | fit updates | updates/s | held-out mse | validation objective "
+            + " | ".join(plants) + " | mean |")
+    lines = [head, "|" + "---|" * (12 + len(plants))]
+    for r in curves:
+        load = r.get("load_1min", "")
+        lines.append(
+            f"| {r['round']} | {float(r['beta']):g} | {int(r['labels']):,} | "
+            f"{float(r['teacher_share']):.0%} | {float(r['label_wall_s']):.0f} | "
+            f"{load or 'n/a'} | {float(r['mpc_step_p50_ms']):.1f} / "
+            f"{float(r['mpc_step_p99_ms']):.1f} | {int(r['updates']):,} | "
+            f"{float(r['updates_per_s']):.0f} | {float(r['heldout_mse']):.4f} | "
+            + " | ".join(f"{float(r['val_objective_' + p]):+.2f}" for p in plants)
+            + f" | {float(r['val_objective']):+.2f} |")
+    return lines
+
+
+def _evaluation(name: str, evaluation: Path) -> list[str]:
+    summary, comp = evaluation / "summary.csv", evaluation / "comparisons.csv"
+    key = f"agent:{name}"
+    rows = [r for r in _rows(summary) if r["controller"] == key] if summary.is_file() else []
+    if not rows:
+        return [f"`{key}` has no rows in `{summary.relative_to(ROOT)}` yet."]
+    pairs = {(r["plant"], r["family"]): r for r in _rows(comp) if r["controller"] == key}
+    lines = ["Objective (% of the passive strut's cost saved) per plant and family, and the "
+             "paired difference to the plant's validation best law (95 % interval, n road "
+             "seeds):", "",
+             "| plant | family | objective [95 % CI] | vs best law | difference [95 % CI] | n "
+             "| verdict |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        c = pairs.get((r["plant"], r["family"]))
+        diff = (f"{c['versus']} | {float(c['difference']):+.1f} [{float(c['difference_lo']):+.1f}"
+                f", {float(c['difference_hi']):+.1f}] | {c['n']} | {c['verdict']}") if c \
+            else "n/a | n/a | | "
+        lines.append(f"| {r['plant']} | {r['family']} | {float(r['objective']):+.1f} "
+                     f"[{float(r['objective_lo']):+.1f}, {float(r['objective_hi']):+.1f}] | "
+                     f"{diff} |")
+    return lines
+
+
+def _ceiling(name: str, path: Path) -> list[str]:
+    rows = _rows(path)
+    key = f"agent:{name}"
+    if not any(r["controller"] == key for r in rows):
+        return [f"`{key}` has no rows in the ceiling study yet."]
+    kinds = (key, "sqp_preview", "mpc_preview")
+    lines = ["Mean headroom closed on the ceiling study's scenarios (1 = the ceiling, 0 = the "
+             "best constant opening; n scenarios per cell), the student against its teacher "
+             "(the fast MPC, `sqp_preview`) and the IPOPT MPC:", "",
+             "| plant | family | n | " + " | ".join(f"`{k}`" for k in kinds)
+             + " | student / fast MPC |", "|---|---|---|---|---|---|---|"]
+    cells = sorted({(r["plant"], r["family"]) for r in rows})
+    ratios = []
+    for plant, fam in [*cells, ("all", "all")]:
+        def mean(k: str, p: str = plant, f: str = fam) -> tuple[float, int]:
+            v = [float(r["headroom_closed"]) for r in rows if r["controller"] == k
+                 and r["headroom_closed"] not in ("", "nan")
+                 and p in ("all", r["plant"]) and f in ("all", r["family"])]
+            return (float(np.mean(v)) if v else float("nan")), len(v)
+
+        vals = [mean(k) for k in kinds]
+        ratio = vals[0][0] / vals[1][0]
+        if plant == "all":
+            ratios.append(ratio)
+        lines.append(f"| {plant} | {fam} | {vals[0][1]} | "
+                     + " | ".join(f"{v:.2f}" for v, _ in vals) + f" | {ratio:.2f} |")
+    return lines
+
+
+def render(records: Path = RECORDS, evaluation: Path = EVALUATION, name: str = NAME,
+           ceiling: Path | None = None) -> str:
+    """The page's Markdown."""
+    cfg = yaml.safe_load((records / "config.yml").read_text())
+    summary = yaml.safe_load((records / "summary.yml").read_text())
+    curves = _rows(records / "curves.csv")
+    command = (records / "command.txt").read_text().strip()
+    step = summary.get("step_us")
+    labels = int(summary["labels"])
+    lines = [
+        "# A policy distilled from the fast preview MPC",
+        "",
+        f"`agents.load_pretrained(\"{name}\")` is a small MLP that imitates the fast MPC "
+        "(`hps_gym.optimal.MPC(solver=\"sqp\")`). The MPC needs the plant's full state, a "
+        "model and about 15 ms a step. The student needs only what a truck can measure, and "
+        "its step takes microseconds. It was made by DAgger (Ross et al., 2011): roll out the "
+        "current student, label every state it visits with the MPC, aggregate, refit.",
+        "",
+        "Regenerate the run, its records and the shipped agent (the labels are not "
+        "committed; the recipe and its seeds regenerate them):",
+        "",
+        f"    {command}",
+        "",
+        "This page: `python -m agents.distill.report`.",
+        "",
+        "## Recipe (`configs/distill/mpc_preview.yml`)",
+        "",
+        *_recipe(cfg),
+        "",
+        "## Rounds",
+        "",
+        "Every round is scored on the benchmark's validation split: both plants, each strut "
+        "and load, the benchmark reward, objective score against the passive strut, as "
+        "`hps-gym train` validates. \"Load\" is the 1-minute load average at the end of the "
+        "round, on 2 cores.",
+        "",
+        *_round_table(curves),
+        "",
+        f"Selection rule (fixed before any evaluation): {summary['selection_rule']}. "
+        f"Picked: round {summary['best_round']}. Labelled steps: {labels:,}; wall time of "
+        f"the run: {float(summary['wall_time_s']) / 60:.1f} min.",
+        "",
+    ]
+    if step:
+        lines += [f"Step of the exported policy (`predict` on one observation, numpy, "
+                  f"{step['n']:,} steps): p50 {step['p50']:.1f} us, p99 {step['p99']:.1f} "
+                  f"us, max {step['max']:.1f} us.", ""]
+    lines += ["## Evaluation (`hps-gym evaluate`)", "", *_evaluation(name, evaluation), "",
+              "## Ceiling scenarios (`hps-gym ceiling --add-agents`)", "",
+              *_ceiling(name, ceiling or _ceiling_csv()), ""]
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Write ``docs/distillation.md`` (or ``--out``)."""
+    ap = argparse.ArgumentParser(prog="python -m agents.distill.report")
+    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "distillation.md")
+    args = ap.parse_args(argv)
+    from hps_gym.files import write_atomic
+
+    write_atomic(args.out, render())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

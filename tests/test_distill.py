@@ -1,0 +1,159 @@
+"""DAgger distillation (agents.distill): the recipe's checks, one labelled episode, the fit
+and its export, and a two-round run end to end on tiny budgets."""
+
+from __future__ import annotations
+
+import importlib.util
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+needs_casadi = pytest.mark.skipif(importlib.util.find_spec("casadi") is None,
+                                  reason="needs the optimal extra (CasADi)")
+
+TINY = {"env_kwargs": {"observation": "sensors", "strut_pressure": True, "preview": [0.0, 0.1]},
+        "teacher": {"horizon": 5, "compiled": False}, "frame_stack": 2, "plants": ["paper"],
+        "rounds": 2, "beta": [1.0, 0.0], "n_default": 1, "n_iso": 0, "duration": 0.3,
+        "net_arch": [8], "fit": {"epochs": 2, "validation_fraction": 0.0}, "workers": 1,
+        "validation_seeds": 1}
+
+
+def _recipe(**over):
+    from agents.distill.config import recipe_from_mapping
+
+    return recipe_from_mapping({**TINY, **over})
+
+
+def test_shipped_recipe_loads():
+    from agents.distill.config import load_recipe
+
+    cfg = load_recipe("distill/mpc_preview")
+    assert cfg.teacher.solver == "sqp" and cfg.teacher.preview
+    assert len(cfg.beta) == cfg.rounds and cfg.beta[0] == 1.0
+
+
+@pytest.mark.parametrize("entry, words", [
+    ({"roundz": 3}, ["roundz", "rounds"]),
+    ({"teacher": {"horizn": 3}}, ["horizn", "horizon"]),
+    ({"fit": {"epoch": 3}}, ["epoch", "epochs"]),
+    ({"env_kwargs": {"plant": "field"}}, ["plant", "observation"]),
+    ({"beta": [1.0]}, ["beta", "rounds=2"]),
+    ({"beta": [1.0, 1.5]}, ["beta"]),
+    ({"plants": ["moon"]}, ["moon", "paper"]),
+    ({"teacher": {"solver": "osqp"}}, ["osqp", "sqp"]),
+    ({"payload_fraction": 2.0}, ["payload_fraction"]),
+])
+def test_recipe_errors_name_the_key(entry, words):
+    from agents.config import ConfigError
+
+    with pytest.raises(ConfigError) as err:
+        _recipe(**entry)
+    for w in words:
+        assert w in str(err.value)
+
+
+def test_round_tasks_follow_the_recipe():
+    from agents.distill.run import round_tasks
+
+    cfg = _recipe(plants=["paper", "field"], payload_fraction=1.0, n_iso=1)
+    tasks = round_tasks(cfg, 1, "somewhere")
+    assert len(tasks) == 2 * 4 * 2  # plants x struts/loads x (default + ISO)
+    assert {t.plant for t in tasks} == {"paper", "field"}
+    assert all(isinstance(t.load, float) and 0.0 <= t.load <= 1.0 for t in tasks)
+    assert all(t.beta == 0.0 and t.student == "somewhere" for t in tasks)
+    again = round_tasks(cfg, 1, "somewhere")
+    assert again == tasks  # the recipe and its seeds fix the episodes
+    assert round_tasks(cfg, 0, None)[0].road != tasks[0].road or \
+        round_tasks(cfg, 0, None)[0].mix_seed != tasks[0].mix_seed
+
+
+def test_fit_learns_and_exports_the_same_function(tmp_path):
+    from agents.distill.config import FitConfig
+    from agents.distill.fit import fit_student
+    from agents.pretrained import load_exported, write_exported
+
+    rng = np.random.default_rng(0)
+    x = rng.normal(3.0, 2.0, (2000, 6)).astype(np.float32)
+    y = np.tanh(0.4 * (x[:, 0] - 3.0) - 0.3 * (x[:, 3] - 3.0)).astype(np.float32)
+    ep = np.repeat(np.arange(40), 50)
+    fit = FitConfig(epochs=60, batch_size=128, learning_rate=3e-3, validation_fraction=0.2)
+    student, rec = fit_student(x, y, ep, (32, 32), fit, seed=0)
+    assert rec["heldout_mse"] < 0.01 * float(np.var(y))
+    assert 0 < rec["train_samples"] < len(y)  # whole episodes held out
+    assert rec["updates"] == 60 * int(np.ceil(rec["train_samples"] / 128))
+    folder = write_exported(tmp_path / "s", student.layers, student.activations, "tanh",
+                            np.array([-1.0]), np.array([1.0]), student.normaliser.as_tuple(),
+                            {"observation": "sensors"}, {"name": "s"}, frame_stack=1)
+    policy = load_exported(folder)
+    got, _ = policy.predict(x[:50])
+    np.testing.assert_allclose(got[:, 0], student.act(x[:50]), atol=1e-6)
+    again, rec2 = fit_student(x, y, ep, (32, 32), replace(fit, epochs=1), seed=1, start=student)
+    assert again.normaliser is student.normaliser  # rounds keep round 0's normaliser
+    _, fresh = fit_student(x, y, ep, (32, 32), replace(fit, epochs=1), seed=1)
+    assert rec2["train_mse"] < 0.5 * fresh["train_mse"]  # it refines, not restarts
+
+
+@needs_casadi
+def test_teacher_episode_labels_are_the_mpc_actions():
+    import gymnasium as gym
+
+    from agents.distill.labels import label_episode
+    from agents.distill.run import round_tasks
+    from hps_gym.analysis.rollout import env_kwargs
+    from hps_gym.optimal import MPC
+
+    cfg = _recipe()
+    task = round_tasks(cfg, 0, None)[0]
+    out = label_episode(task)
+    n = int(round(cfg.duration / 0.01))
+    kw = env_kwargs(task.plant, task.axle, task.load, task.duration, extra=task.env_kwargs)
+    env = gym.make("HPSQuarterCar-v0", **kw)
+    d = env.observation_space.shape[0]
+    assert out["obs"].shape == (n, 2 * d) and out["label"].shape == (n,)
+    assert out["teacher_played"].all()
+    # the same episode driven by the MPC directly gives the same actions
+    obs, _ = env.reset(seed=task.seed, options={"road": task.road})
+    mpc = MPC(env, **task.teacher)
+    acts = []
+    for _ in range(n):
+        a, _ = mpc.predict(obs)
+        acts.append(a[0])
+        obs, *_ = env.step(a)
+    np.testing.assert_allclose(out["label"], acts, atol=1e-6)
+    # the stacked inputs: the newest observation last, zeros before the first
+    assert np.all(out["obs"][0, :d] == 0.0)
+    np.testing.assert_array_equal(out["obs"][1, :d], out["obs"][0, d:])
+
+
+@needs_casadi
+def test_two_rounds_end_to_end(tmp_path):
+    import yaml
+
+    from agents.distill.run import run, ship
+    from agents.pretrained import PRETRAINED_DIR, load_exported
+
+    cfg = _recipe()
+    summary = run(cfg, tmp_path / "r", ["--config", "tiny"])
+    rows = (tmp_path / "r" / "curves.csv").read_text().splitlines()
+    assert len(rows) == 3 and "val_objective" in rows[0]
+    assert summary["labels"] == 2 * 4 * 30
+    second = rows[2].split(",")
+    assert float(second[rows[0].split(",").index("teacher_share")]) == 0.0  # beta 0: student
+    picked = load_exported(tmp_path / "r" / "best")
+    assert picked.frame_stack == 2 and picked.env_kwargs["preview"] == [0.0, 0.1]
+    # a rerun into the same folder reuses the labels (no labelling process needed)
+    again = run(replace(cfg, workers=1), tmp_path / "r", [])
+    assert again["labels"] == summary["labels"]
+    name = "test-distill-tmp"
+    try:
+        dest = ship(tmp_path / "r", name, summary)
+        info = yaml.safe_load((dest / "agent.yml").read_text())
+        assert info["training"]["best_round"] == summary["best_round"]
+        step = info["training"]["step_us"]
+        assert 0 < step["p50"] <= step["p99"] <= step["max"] and step["n"] > 0
+        assert load_exported(dest).meta["name"] == name
+    finally:
+        import shutil
+
+        shutil.rmtree(PRETRAINED_DIR / name, ignore_errors=True)
