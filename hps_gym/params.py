@@ -325,6 +325,29 @@ def preset(axle: str = "front", load: str | float = "full", gas: str = "balanced
     m_b = m_empty + frac * (t["m_b"] - m_empty)
     if load in LOAD_FRACTIONS:
         m_b = t["m_b"] if load == "full" else m_empty  # the exact masses
+    label = load if isinstance(load, str) else f"load{frac:g}"
+    name = f"{axle}-{label}-{gas}" + ("" if plant == "paper" else f"-{plant}")
+    car = preset_for_mass(axle, m_b, gas, plant, name=name)
+    return car.replace(**overrides) if overrides else car
+
+
+def preset_for_mass(axle: str, sprung_mass: float, gas: str = "balanced",
+                    plant: str = "paper", name: str = "custom") -> QuarterCarParams:
+    """The preset strut of ``axle`` and ``plant`` carrying ``sprung_mass`` [kg].
+
+    What :func:`preset` builds once it has the sprung mass: the gas is balanced on
+    this mass (``gas="balanced"``) and the field tire's contact patch is the one
+    under this load. The half-truck (:mod:`hps_gym.half_truck.params`) builds its
+    struts with it from its own axle loads.
+
+    Raises:
+        ValueError: an unknown axle, gas or plant name, or an impossible mass.
+    """
+    _choose("axle", axle, AXLES)
+    _choose("gas", gas, GAS_MODELS)
+    _choose("plant", plant, PLANTS)
+    m_b = positive("sprung_mass", sprung_mass)
+    t = _TABLE_II[axle]
     a_a, a_b = circle_area(t["d_a"]), circle_area(t["d_b"])
     annulus = abs(a_a - a_b)  # ERRATA 8: the rear prints d_a2 < d_b2
     p_static = m_b * G / a_b if gas == "balanced" else PAPER_CHARGE_PRESSURE
@@ -337,11 +360,8 @@ def preset(axle: str = "front", load: str | float = "full", gas: str = "balanced
         contact = FIELD_TIRE.contact_length((m_b + t["m_a"]) * G / n_tires)
         strut = dataclasses.replace(strut, min_chamber_pressure=FIELD_MIN_CHAMBER_PRESSURE)
     c_t = zeta * 2.0 * math.sqrt(k_t * t["m_a"])
-    label = load if isinstance(load, str) else f"load{frac:g}"
-    name = f"{axle}-{label}-{gas}" + ("" if plant == "paper" else f"-{plant}")
-    car = QuarterCarParams(sprung_mass=m_b, unsprung_mass=t["m_a"], tire_stiffness=k_t,
-                           tire_damping=c_t, strut=strut, contact_length=contact, name=name)
-    return car.replace(**overrides) if overrides else car
+    return QuarterCarParams(sprung_mass=m_b, unsprung_mass=t["m_a"], tire_stiffness=k_t,
+                            tire_damping=c_t, strut=strut, contact_length=contact, name=name)
 
 
 def load_fraction(load: str | float) -> float:

@@ -191,14 +191,21 @@ def tire_force(P, i, za, va, q, dq):
 
 
 @njit(cache=True, inline="always")
+def strut_force(P, i, x, v, inv_reb, inv_comp):
+    """Suspension force F_h = F_k + F_c + F_stop [N] of strut i on the body at extension
+    x [m] and rate v [m/s] (Eqs. 4, 8, the stops); inv_reb, inv_comp are the
+    :func:`orifice_factors` of the current orifice. The quarter car and the half-truck
+    (:mod:`hps_gym.half_truck.physics`) both call it."""
+    r = gas_ratio(P, i, x)
+    return P[i, PS] * P[i, AB] * (r - 1.0) + _damping(P, i, v, inv_reb, inv_comp, r) \
+        + stop_force(P, i, x, v)
+
+
+@njit(cache=True, inline="always")
 def accelerations(P, i, zb, za, vb, va, inv_reb, inv_comp, q, dq):
     """Body and axle accelerations [m/s^2] (Eqs. 11-12) of car i; q, dq [m, m/s] are
     the road the tire feels (:func:`hps_gym.roads.tire_road_eval`)."""
-    x = zb - za
-    v = vb - va
-    r = gas_ratio(P, i, x)
-    fh = P[i, PS] * P[i, AB] * (r - 1.0) + _damping(P, i, v, inv_reb, inv_comp, r) \
-        + stop_force(P, i, x, v)
+    fh = strut_force(P, i, zb - za, vb - va, inv_reb, inv_comp)
     ft = tire_force(P, i, za, va, q, dq)
     return fh * P[i, IMB], (ft - fh) * P[i, IMA]
 
