@@ -14,13 +14,17 @@ __version__ = "0.1.0"
 
 ENV_ID = "HPSQuarterCar-v0"
 """The registered environment id."""
+HALF_TRUCK_ENV_ID = "HPSHalfTruck-v0"
+"""The half-truck's environment id (:mod:`hps_gym.half_truck`)."""
 
-__all__ = ["ENV_ID", "ConfigError", "EnvConfig", "HPSQuarterCarEnv", "HPSQuarterCarVectorEnv",
+__all__ = ["ENV_ID", "HALF_TRUCK_ENV_ID", "ConfigError", "EnvConfig", "HPSQuarterCarEnv",
+           "HPSQuarterCarVectorEnv",
            "RewardConfig", "register_envs", "__version__"]
 
 
 def register_envs() -> None:
-    """Register HPSQuarterCar-v0 with Gymnasium (idempotent; runs on ``import hps_gym``).
+    """Register HPSQuarterCar-v0 and HPSHalfTruck-v0 with Gymnasium (idempotent; runs on
+    ``import hps_gym``).
 
     Gymnasium 1.x has no plugin scan: ``gym.make("hps_gym:HPSQuarterCar-v0")`` (its
     ``module:id`` form) imports this package first, which registers the env.
@@ -38,6 +42,10 @@ def register_envs() -> None:
     if ENV_ID not in gym.registry:
         gym.register(id=ENV_ID, entry_point="hps_gym.envs.quarter_car:HPSQuarterCarEnv",
                      vector_entry_point="hps_gym.envs.vector:HPSQuarterCarVectorEnv",
+                     max_episode_steps=None)
+    if HALF_TRUCK_ENV_ID not in gym.registry:  # its episode length: as the quarter car's
+        gym.register(id=HALF_TRUCK_ENV_ID, entry_point="hps_gym.half_truck.env:HPSHalfTruckEnv",
+                     vector_entry_point="hps_gym.half_truck.vector:HPSHalfTruckVectorEnv",
                      max_episode_steps=None)
 
 
