@@ -22,6 +22,7 @@ from hps_gym.half_truck import physics as hphys
 from hps_gym.half_truck.config import HalfTruckConfig
 from hps_gym.roads import Road, pack_roads, road_eval
 from hps_gym.streaming import check_sos
+from hps_gym.valve import action_of_area
 
 AXLES = ("front", "rear")
 PITCH_RATE_BOUND = 5.0
@@ -49,12 +50,60 @@ def observation_table(config: HalfTruckConfig) -> list[tuple[str, str, float]]:
     return rows
 
 
+_OBS_COLS = np.array([_SIG[f"{name}_{ax}"] for ax in AXLES for name in (
+    "deflection", "deflection_rate", "body_acc", "axle_acc", "orifice_area")], dtype=np.int64)
+_PITCH_RATE = _SIG["pitch_rate"]
+_HIST_COLS = np.array([_SIG["deflection_rate_front"], _SIG["axle_acc_front"]], dtype=np.int64)
+_BODY_ACC = np.array([_SIG["body_acc_front"], _SIG["body_acc_rear"]], dtype=np.int64)
+_ELASTIC = np.array([_SIG["elastic_force_front"], _SIG["elastic_force_rear"]], dtype=np.int64)
+
+
 @njit(cache=True)
-def _road_heights(kinds, rps, prof, t, times, out):
-    """out[i, k] = the front road's height [m] at t[i] + times[k] of truck i."""
-    for i in range(t.shape[0]):
-        for k in range(times.shape[0]):
-            out[i, k] = road_eval(kinds[2 * i], rps, 2 * i, prof, t[i] + times[k])[0]
+def _observe(idx, integrate, sig, vest, lamv, dt, hist, step, t, delay, kinds, rps, prof,
+             preview, wheelbase, pressure, a_center, log_ratio, bounds, obs):
+    """Write the observation rows of trucks idx into obs (len(idx), n_obs).
+
+    With ``integrate`` each strut point's velocity estimate first integrates its body
+    acceleration (leaky, factor lamv) and the front strut's measurements of this step
+    are stored in ``hist`` for the wheelbase preview. ``pressure`` (2, 2) holds each
+    strut's p_0 [MPa] and 1e-6 / (n A_b); an empty one observes no pressure.
+    """
+    for r in range(idx.shape[0]):
+        i = idx[r]
+        k = int(step[i])
+        if integrate:
+            for ax in range(2):
+                vest[i, ax] = lamv * vest[i, ax] + dt * sig[i, _BODY_ACC[ax]]
+        if k < hist.shape[1]:
+            hist[i, k, 0] = sig[i, _HIST_COLS[0]]
+            hist[i, k, 1] = sig[i, _HIST_COLS[1]]
+        j = 0
+        for ax in range(2):
+            for c in range(4):
+                obs[r, j] = sig[i, _OBS_COLS[5 * ax + c]]
+                j += 1
+            obs[r, j] = action_of_area(sig[i, _OBS_COLS[5 * ax + 4]], a_center, log_ratio)
+            obs[r, j + 1] = vest[i, ax]
+            j += 2
+        obs[r, j] = sig[i, _PITCH_RATE]
+        j += 1
+        for m in range(preview.shape[0]):
+            obs[r, j] = road_eval(kinds[2 * i], rps, 2 * i, prof, t[i] + preview[m])[0]
+            j += 1
+        for m in range(wheelbase.shape[0]):
+            lag = int(np.rint((delay[i] - wheelbase[m]) / dt))
+            past = k - (lag if lag > 0 else 0)
+            for c in range(2):
+                obs[r, j + c] = hist[i, past, c] if past >= 0 else 0.0
+            j += 2
+        for ax in range(pressure.shape[0]):
+            obs[r, j] = pressure[ax, 0] + pressure[ax, 1] * sig[i, _ELASTIC[ax]]
+            j += 1
+        for c in range(j):
+            if obs[r, c] > bounds[c]:
+                obs[r, c] = bounds[c]
+            elif obs[r, c] < -bounds[c]:
+                obs[r, c] = -bounds[c]
 
 
 class HalfCore:
@@ -98,6 +147,13 @@ class HalfCore:
         self.hist = np.zeros((n, c.n_steps + 1, 2))
         """The front strut's measured (deflection rate, axle acceleration) at every step."""
         self.preview_times = np.asarray(c.preview, dtype=np.float64)
+        self.wheelbase_times = np.asarray(c.wheelbase_preview, dtype=np.float64)
+        tr = self.truck
+        self.pressure = np.array([[car.strut.p_static * 1e-6,
+                                   1e-6 / (tr.struts_per_axle * car.strut.rod_area)]
+                                  for car in (tr.front, tr.rear)]) if c.strut_pressure \
+            else np.zeros((0, 2))
+        self._all = np.arange(n, dtype=np.int64)
         self.kinds = np.zeros(2 * n, dtype=np.int64)
         self.rps = np.zeros((2 * n, 8))
         self.prof = np.zeros((1, 1, 2))
@@ -183,7 +239,6 @@ class HalfCore:
             self.hist[i] = 0.0
         hphys.outputs_batch(self.pv, self.hp, self.s, self.t, self.area, self.kinds, self.rps,
                             self.prof, self.sig)
-        self._record(idx)
         return roads, self.observe(idx)
 
     # -- step --------------------------------------------------------------------------
@@ -194,53 +249,17 @@ class HalfCore:
         kernels.step_batch(self.pv, self.hp, self.cfg, self.coef, self.s, self.t, self.area,
                            self.cmd, self.act, self.uprev, self.filt, self.rec, self.scale,
                            self.step_count, self.kinds, self.rps, self.prof, self.sig, self.res)
-        for k, ax in enumerate(AXLES):
-            self.vest[:, k] = self.lamv * self.vest[:, k] + self.config.dt \
-                * self.sig[:, _SIG[f"body_acc_{ax}"]]
-        idx = range(self.n)
-        self._record(idx)
-        return self.observe(idx)
+        return self.observe(self._all, integrate=True)
 
-    def _record(self, idx) -> None:
-        """Store the front strut's measurements of this step for the wheelbase preview."""
-        for i in idx:
-            k = min(int(self.step_count[i]), self.hist.shape[1] - 1)
-            self.hist[i, k, 0] = self.sig[i, _SIG["deflection_rate_front"]]
-            self.hist[i, k, 1] = self.sig[i, _SIG["axle_acc_front"]]
-
-    def observe(self, idx) -> np.ndarray:
-        """The observations (len(idx), n_obs) of trucks idx, clipped to their bounds."""
-        idx = np.asarray(list(idx), dtype=np.int64)
-        sig = self.sig[idx]
-        cols = []
-        for k, ax in enumerate(AXLES):
-            cols += [sig[:, _SIG[f"deflection_{ax}"]], sig[:, _SIG[f"deflection_rate_{ax}"]],
-                     sig[:, _SIG[f"body_acc_{ax}"]], sig[:, _SIG[f"axle_acc_{ax}"]],
-                     self.valve.action(sig[:, _SIG[f"orifice_area_{ax}"]]),
-                     self.vest[idx, k]]
-        cols.append(sig[:, _SIG["pitch_rate"]])
-        if self.preview_times.size:
-            q = np.empty((len(idx), self.preview_times.size))
-            _road_heights(self.kinds[np.stack([2 * idx, 2 * idx + 1], 1).ravel()],
-                          self.rps[np.stack([2 * idx, 2 * idx + 1], 1).ravel()], self.prof,
-                          self.t[idx], self.preview_times, q)
-            cols += list(q.T)
-        dt = self.config.dt
-        for d in self.config.wheelbase_preview:
-            steps = self.step_count[idx].astype(np.int64)
-            lag = np.maximum(np.rint((self.hp[idx, hphys.DELAY] - d) / dt).astype(np.int64), 0)
-            m = steps - lag
-            vals = self.hist[idx, np.maximum(m, 0)]
-            vals[m < 0] = 0.0
-            cols += [vals[:, 0], vals[:, 1]]
-        if self.config.strut_pressure:
-            n = self.truck.struts_per_axle
-            for ax, car in zip(AXLES, (self.truck.front, self.truck.rear)):
-                s = car.strut
-                cols.append((s.p_static + sig[:, _SIG[f"elastic_force_{ax}"]] / n / s.rod_area)
-                            * 1e-6)
-        obs = np.stack(cols, axis=1)
-        np.clip(obs, -self.bounds, self.bounds, out=obs)
+    def observe(self, idx, integrate: bool = False) -> np.ndarray:
+        """The observations (len(idx), n_obs) of trucks idx, clipped to their bounds
+        (float32); ``integrate``: after a step (see :func:`_observe`)."""
+        idx = np.asarray(idx, dtype=np.int64)
+        obs = np.empty((idx.shape[0], self.n_obs))
+        _observe(idx, integrate, self.sig, self.vest, self.lamv, self.config.dt, self.hist,
+                 self.step_count, self.t, self.hp[:, hphys.DELAY].copy(), self.kinds,
+                 self.rps, self.prof, self.preview_times, self.wheelbase_times,
+                 self.pressure, self.valve.a_center, self.valve.log_ratio, self.bounds, obs)
         return obs.astype(np.float32)
 
     def info(self, i: int) -> dict[str, Any]:
