@@ -1,0 +1,130 @@
+"""Classical laws on the half-truck: one quarter-car law per strut, and a wheelbase-preview
+feed-forward for the rear strut.
+
+:class:`PerStrut` drives each strut with the quarter car's law of the same key
+(:func:`hps_gym.controllers.make_controller`), built for the quarter car that strut is
+(:func:`quarter_car_config`: its axle, plant, payload share and valve) and fed that
+strut's six sensors, which the half-truck observes in the quarter car's order. The gains
+are the quarter car's (tuned on its training roads), not retuned on the half-truck.
+
+:class:`WheelbasePreview` adds to the rear strut's law a feed-forward from what the front
+strut measured where the rear axle is about to be (the env's ``wheelbase_preview``): it
+opens the rear valve by ``gain`` x |front deflection rate| / ``v_ref`` (clipped at 1),
+so the rear strut is soft when the rear tire meets what made the front strut move
+fast, ``lookahead`` seconds ahead (the valve's lag and rate limit take about that long).
+Both follow SB3's ``predict`` protocol (actions (2,) or (N, 2), float32).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from hps_gym.controllers import make_controller
+from hps_gym.envs.config import EnvConfig
+from hps_gym.half_truck.config import HalfTruckConfig
+
+__all__ = ["PerStrut", "WheelbasePreview", "find_half_config", "quarter_car_config"]
+
+N_SENSORS = 6
+"""Entries of one strut's sensor block in the half-truck's observation."""
+
+
+def find_half_config(env: Any) -> HalfTruckConfig:
+    """The HalfTruckConfig behind an env, wrapper, vector env, config or mapping."""
+    if env is None:
+        return HalfTruckConfig()
+    if isinstance(env, HalfTruckConfig):
+        return env
+    if isinstance(env, dict):
+        return HalfTruckConfig.coerce(env)
+    for attr in ("config", "unwrapped"):
+        obj = getattr(env, attr, None)
+        if isinstance(obj, HalfTruckConfig):
+            return obj
+        if obj is not None and isinstance(getattr(obj, "config", None), HalfTruckConfig):
+            return obj.config
+    raise TypeError(f"cannot find a HPSHalfTruck-v0 config in {env!r}")
+
+
+def quarter_car_config(config: HalfTruckConfig, axle: str) -> EnvConfig:
+    """The HPSQuarterCar-v0 config of one strut of the half-truck: its axle and plant, the
+    static load it carries, the same valve and timing."""
+    truck = config.truck()
+    car = truck.front if axle == "front" else truck.rear
+    return EnvConfig(axle=axle, plant=config.plant, gas=config.gas, dt=config.dt,
+                     substeps=config.substeps, duration=config.duration,
+                     valve_min_diameter=config.valve_min_diameter,
+                     valve_max_diameter=config.valve_max_diameter,
+                     valve_tau=config.valve_tau, valve_rate=config.valve_rate,
+                     car_overrides={"sprung_mass": car.sprung_mass,
+                                    "p_static": car.strut.p_static,
+                                    "contact_length": car.contact_length})
+
+
+class PerStrut:
+    """The quarter car's law ``key`` on each strut of the half-truck.
+
+    Args:
+        key: A key of :data:`hps_gym.controllers.CONTROLLERS` (``"skyhook_continuous"``...).
+        env: The half-truck env (or its config, or a mapping of its keywords).
+        **kwargs: Gains of the law (else the quarter car's tuned gains of the plant).
+    """
+
+    def __init__(self, key: str, env: Any = None, **kwargs: Any) -> None:
+        self.key = key
+        self.config = find_half_config(env)
+        self.laws = tuple(make_controller(key, quarter_car_config(self.config, axle), **kwargs)
+                          for axle in ("front", "rear"))
+
+    def actions(self, obs: np.ndarray) -> np.ndarray:
+        """Normalised actions (N, 2) for a batch of half-truck observations (N, n_obs)."""
+        out = np.empty((obs.shape[0], 2))
+        for k, law in enumerate(self.laws):
+            block = obs[:, k * N_SENSORS:(k + 1) * N_SENSORS]
+            out[:, k] = law.actions(law.sensors(block))
+        return out
+
+    def predict(self, observation: Any, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        """SB3-style: actions (2,) for one observation, (N, 2) for a batch."""
+        obs = np.asarray(observation, dtype=np.float64)
+        single = obs.ndim == 1
+        a = np.clip(self.actions(obs.reshape(-1, obs.shape[-1])), -1.0, 1.0).astype(np.float32)
+        return (a[0] if single else a), state
+
+
+class WheelbasePreview(PerStrut):
+    """:class:`PerStrut` plus a feed-forward from the front axle to the rear valve.
+
+    Args:
+        key: The law on both struts (the feed-forward adds to the rear's).
+        env: The half-truck env; its ``wheelbase_preview`` must include ``lookahead``.
+        gain: Opening added at full feed-forward [-] (action units, 0 = the law alone).
+        lookahead: Look-ahead d of the preview entry used [s].
+        v_ref: Front deflection rate that gives the full feed-forward [m/s].
+        **kwargs: Gains of the law.
+
+    Raises:
+        ValueError: the env does not observe the ``lookahead`` preview entry.
+    """
+
+    def __init__(self, key: str = "skyhook_continuous", env: Any = None, gain: float = 1.0,
+                 lookahead: float = 0.05, v_ref: float = 0.3, **kwargs: Any) -> None:
+        super().__init__(key, env, **kwargs)
+        from hps_gym.half_truck.core import observation_table
+
+        names = [row[0] for row in observation_table(self.config)]
+        name = f"wheelbase_preview_{lookahead:g}s_deflection_rate"
+        if name not in names:
+            raise ValueError(f"the env has no {name!r}: make it with wheelbase_preview="
+                             f"({lookahead:g},); it observes {names}")
+        self._col = names.index(name)
+        self.gain, self.lookahead, self.v_ref = float(gain), float(lookahead), float(v_ref)
+
+    def actions(self, obs: np.ndarray) -> np.ndarray:
+        out = super().actions(obs)
+        ff = np.minimum(np.abs(obs[:, self._col]) / self.v_ref, 1.0)
+        out[:, 1] = out[:, 1] + self.gain * ff
+        return out
