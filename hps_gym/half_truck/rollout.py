@@ -59,3 +59,58 @@ def compare(env: HPSHalfTruckEnv, policies: Mapping[str, Any], roads: Sequence[A
         rows = [episode_costs(env, policy, road) for road in roads]
         out[name] = {k: float(np.mean([r[k] for r in rows])) for k in rows[0]}
     return out
+
+
+TRAIN_ROADS: tuple[dict[str, Any], ...] = (
+    {"type": "iso8608", "class": "C", "speed": 10.0, "seed": 0},
+    {"type": "iso8608", "class": "C", "speed": 10.0, "seed": 1},
+    {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": 4.0, "start_time": 1.0,
+     "period": 3.0},
+    {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": 8.0, "start_time": 1.0,
+     "period": 3.0},
+)
+"""Roads the preview law's gain and look-ahead are chosen on."""
+TEST_ROADS: tuple[dict[str, Any], ...] = (
+    {"type": "iso8608", "class": "C", "speed": 10.0, "seed": 100},
+    {"type": "iso8608", "class": "C", "speed": 10.0, "seed": 101},
+    {"type": "iso8608", "class": "D", "speed": 8.0, "seed": 102},
+    {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": 3.0, "start_time": 1.0,
+     "period": 3.0},
+    {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": 6.0, "start_time": 1.0,
+     "period": 3.0},
+    {"type": "half_sine", "height": 0.065, "length": 0.64, "speed": 10.0, "start_time": 1.0,
+     "period": 3.0},
+)
+"""Roads the comparison is reported on (none of them used for the choice)."""
+GAINS = (0.25, 0.5, 1.0, 2.0)
+LOOKAHEADS = (0.03, 0.1)
+
+
+def preview_study(plant: str, bases: Sequence[str] = ("passive", "skyhook_continuous"),
+                  train=TRAIN_ROADS, test=TEST_ROADS) -> list[dict[str, Any]]:
+    """What the wheelbase preview buys: each base law per strut, without and with the
+    rear feed-forward (its gain and look-ahead chosen on ``train`` by the mean episode
+    cost), on ``test``. Rows: base, preview (bool), gain, lookahead, and the mean costs of
+    :func:`episode_costs`."""
+    from hps_gym.half_truck.controllers import PerStrut, WheelbasePreview
+
+    env = HPSHalfTruckEnv(plant=plant, wheelbase_preview=LOOKAHEADS)
+    rows = []
+    for base in bases:
+        plain = PerStrut(base, env)
+        best = None
+        for g in GAINS:
+            for d in LOOKAHEADS:
+                law = WheelbasePreview(base, env, gain=g, lookahead=d)
+                cost = compare(env, {"x": law}, train)["x"]["cost"]
+                if best is None or cost < best[0]:
+                    best = (cost, g, d)
+        assert best is not None
+        _, g, d = best
+        chosen = WheelbasePreview(base, env, gain=g, lookahead=d)
+        res = compare(env, {"plain": plain, "preview": chosen}, test)
+        rows.append({"plant": plant, "base": base, "preview": False, "gain": 0.0,
+                     "lookahead": 0.0, **res["plain"]})
+        rows.append({"plant": plant, "base": base, "preview": True, "gain": g, "lookahead": d,
+                     **res["preview"]})
+    return rows
