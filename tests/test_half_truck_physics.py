@@ -230,3 +230,21 @@ def test_validation_names_the_bad_value():
         truck.replace(pitch_inerta=1.0)
     with pytest.raises(ValueError, match="load"):
         hparams.preset(load=1.5)
+
+
+def test_parameters_doc_states_the_presets_numbers():
+    """The half-truck section of docs/parameters.md quotes what the presets compute."""
+    from pathlib import Path
+
+    text = Path(__file__).resolve().parents[1].joinpath("docs", "parameters.md").read_text()
+    section = text[text.index("## Half-truck"):]
+    full, empty = hparams.preset("full"), hparams.preset("empty")
+    for truck in (full, empty):
+        assert f"{truck.cg_behind_front_axle:.3f} / {truck.cg_ahead_of_rear_axle:.3f} m" \
+            in section
+        assert f"{truck.pitch_inertia:.2e}".replace("e+0", "e") + " kg m^2" in section
+        assert f"{truck.dynamic_index:.2f}" in section
+        assert f"{truck.seat_lever:.3f} m" in section
+        assert f"{truck.front.strut.p_static / 1e5:.1f} / {truck.rear.strut.p_static / 1e5:.1f}" \
+            f" bar" in section
+    assert f"{hparams.payload_position():.3f} m behind the" in section

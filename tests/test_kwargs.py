@@ -20,6 +20,11 @@ from hps_gym import controllers, params
 from hps_gym.envs.config import EnvConfig
 from hps_gym.envs.quarter_car import HPSQuarterCarEnv
 from hps_gym.envs.vector import HPSQuarterCarVectorEnv
+from hps_gym.half_truck import params as half_params
+from hps_gym.half_truck.config import HalfTruckConfig
+from hps_gym.half_truck.controllers import PerStrut, WheelbasePreview
+from hps_gym.half_truck.env import HPSHalfTruckEnv
+from hps_gym.half_truck.vector import HPSHalfTruckVectorEnv
 from hps_gym.paper.runs import default_cars
 
 BAD = "bogus_keyword"
@@ -35,6 +40,22 @@ CALLS: dict[str, Callable[[], object]] = {
     "hps_gym.paper.runs.default_cars": lambda: default_cars(**{BAD: 1}),
     "hps_gym.params.QuarterCarParams.replace": lambda: params.preset().replace(**{BAD: 1}),
     "hps_gym.params.preset": lambda: params.preset(**{BAD: 1}),
+    "hps_gym.half_truck.config.HalfTruckConfig.coerce":
+        lambda: HalfTruckConfig.coerce(None, **{BAD: 1}),
+    "hps_gym.half_truck.controllers.PerStrut":
+        lambda: PerStrut("skyhook_continuous", None, **{BAD: 1}),
+    "hps_gym.half_truck.controllers.WheelbasePreview":
+        lambda: WheelbasePreview("skyhook_continuous", {"wheelbase_preview": (0.05,)},
+                                 **{BAD: 1}),
+    "hps_gym.half_truck.env.HPSHalfTruckEnv": lambda: HPSHalfTruckEnv(**{BAD: 1}),
+    "hps_gym.half_truck.params.HalfTruckParams.replace":
+        lambda: half_params.preset().replace(**{BAD: 1}),
+    "hps_gym.half_truck.params.from_quarter_cars":
+        lambda: half_params.from_quarter_cars(params.preset("front"), params.preset("rear"),
+                                              **{BAD: 1}),
+    "hps_gym.half_truck.params.preset": lambda: half_params.preset(**{BAD: 1}),
+    "hps_gym.half_truck.vector.HPSHalfTruckVectorEnv":
+        lambda: HPSHalfTruckVectorEnv(num_envs=1, **{BAD: 1}),
 }
 """Qualified name -> a call with the unknown keyword :data:`BAD`."""
 

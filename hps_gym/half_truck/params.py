@@ -166,7 +166,7 @@ def axle_sprung_masses(load: str | float) -> tuple[float, float]:
     frac = qc.load_fraction(load)
     out = []
     for k, axle in enumerate(qc.AXLES):
-        m_axle = STRUTS_PER_AXLE * qc._TABLE_II[axle]["m_a"]
+        m_axle = STRUTS_PER_AXLE * qc.preset(axle).unsprung_mass  # Table II's m_a
         empty, full = (
             (s if k == 0 else 1.0 - s) * TOTAL_MASS[lo] - m_axle
             for lo, s in (("empty", FRONT_SHARE["empty"]), ("full", FRONT_SHARE["full"])))
