@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from hps_gym._numba_cache import bind_caches
 from hps_gym.envs.layout import OBS_PRESSURE, OBS_SENSORS, PREVIEW_BOUND
 from hps_gym.half_truck import kernels
 from hps_gym.half_truck import physics as hphys
@@ -268,3 +269,7 @@ class HalfCore:
         info.update(zip(kernels.RESULTS, self.res[i].tolist()))
         info["time"] = float(self.t[i])
         return info
+
+
+# _observe inlines the road kernels and the valve map: recompile it when they change.
+bind_caches(globals(), __name__, ("hps_gym.roads", "hps_gym.valve", "hps_gym.half_truck.physics"))
