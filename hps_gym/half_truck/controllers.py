@@ -25,7 +25,8 @@ from hps_gym.controllers import make_controller
 from hps_gym.envs.config import EnvConfig
 from hps_gym.half_truck.config import HalfTruckConfig
 
-__all__ = ["PerStrut", "WheelbasePreview", "find_half_config", "quarter_car_config"]
+__all__ = ["FixedOpenings", "PerStrut", "WheelbasePreview", "find_half_config",
+           "quarter_car_config"]
 
 N_SENSORS = 6
 """Entries of one strut's sensor block in the half-truck's observation."""
@@ -128,3 +129,28 @@ class WheelbasePreview(PerStrut):
         ff = np.minimum(np.abs(obs[:, self._col]) / self.v_ref, 1.0)
         out[:, 1] = out[:, 1] + self.gain * ff
         return out
+
+
+class FixedOpenings:
+    """Fixed front and rear openings (normalised actions), SB3's ``predict``.
+
+    Args:
+        front: The front valve's action in [-1, 1] (0: the passive orifice).
+        rear: The rear valve's action in [-1, 1].
+
+    Raises:
+        ValueError: an opening outside [-1, 1].
+    """
+
+    def __init__(self, front: float = 0.0, rear: float = 0.0) -> None:
+        for name, v in (("front", front), ("rear", rear)):
+            if not -1.0 <= float(v) <= 1.0:
+                raise ValueError(f"{name}={v!r} must lie in [-1, 1]")
+        self.front, self.rear = float(front), float(rear)
+
+    def predict(self, observation: Any, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        """Actions (2,) for one observation, (N, 2) for a batch."""
+        obs = np.asarray(observation)
+        a = np.array([self.front, self.rear], dtype=np.float32)
+        return (a if obs.ndim == 1 else np.tile(a, (obs.shape[0], 1))), state

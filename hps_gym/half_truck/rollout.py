@@ -83,19 +83,34 @@ TEST_ROADS: tuple[dict[str, Any], ...] = (
 )
 """Roads the comparison is reported on (none of them used for the choice)."""
 GAINS = (0.25, 0.5, 1.0, 2.0)
+OPENINGS = (-1.0, -0.5, 0.0, 0.5, 1.0)
+"""Grid of each valve's fixed opening for :func:`best_fixed`."""
 LOOKAHEADS = (0.03, 0.1)
+
+
+def best_fixed(env: HPSHalfTruckEnv, train=TRAIN_ROADS) -> tuple[float, float]:
+    """The (front, rear) fixed openings of :data:`OPENINGS` x :data:`OPENINGS` with the
+    lowest mean episode cost on ``train``."""
+    from hps_gym.half_truck.controllers import FixedOpenings
+
+    costs = {(f, r): compare(env, {"x": FixedOpenings(f, r)}, train)["x"]["cost"]
+             for f in OPENINGS for r in OPENINGS}
+    return min(costs, key=costs.get)
 
 
 def preview_study(plant: str, bases: Sequence[str] = ("passive", "skyhook_continuous"),
                   train=TRAIN_ROADS, test=TEST_ROADS) -> list[dict[str, Any]]:
-    """What the wheelbase preview buys: each base law per strut, without and with the
-    rear feed-forward (its gain and look-ahead chosen on ``train`` by the mean episode
-    cost), on ``test``. Rows: base, preview (bool), gain, lookahead, and the mean costs of
-    :func:`episode_costs`."""
-    from hps_gym.half_truck.controllers import PerStrut, WheelbasePreview
+    """What the wheelbase preview buys: the best fixed openings (:func:`best_fixed`), then
+    each base law per strut, without and with the rear feed-forward (its gain and
+    look-ahead chosen on ``train`` by the mean episode cost), on ``test``. Rows: base,
+    preview (bool), gain, lookahead, and the mean costs of :func:`episode_costs`."""
+    from hps_gym.half_truck.controllers import FixedOpenings, PerStrut, WheelbasePreview
 
     env = HPSHalfTruckEnv(plant=plant, wheelbase_preview=LOOKAHEADS)
-    rows = []
+    f, r = best_fixed(env, train)
+    rows = [{"plant": plant, "base": f"best fixed ({f:g}, {r:g})", "preview": False,
+             "gain": 0.0, "lookahead": 0.0,
+             **compare(env, {"x": FixedOpenings(f, r)}, test)["x"]}]
     for base in bases:
         plain = PerStrut(base, env)
         best = None
