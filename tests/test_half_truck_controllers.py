@@ -62,3 +62,19 @@ def test_passive_per_strut_scores_the_passive_reference():
     costs = episode_costs(env, PerStrut("passive", env), BUMP)
     assert costs["cost"] == pytest.approx(1.5, rel=1e-9)
     assert costs["cost_tire_load_front"] == pytest.approx(0.5, rel=1e-9)
+
+
+def test_fixed_openings_and_the_best_of_a_grid():
+    from hps_gym.half_truck import rollout
+    from hps_gym.half_truck.controllers import FixedOpenings
+
+    env = HPSHalfTruckEnv(plant="paper", duration=2.0)
+    assert episode_costs(env, FixedOpenings(0.0, 0.0), BUMP)["cost"] == pytest.approx(1.5)
+    a, _ = FixedOpenings(0.5, -1.0).predict(np.zeros((3, env.observation_space.shape[0])))
+    np.testing.assert_array_equal(a, np.tile(np.float32([0.5, -1.0]), (3, 1)))
+    with pytest.raises(ValueError, match="rear"):
+        FixedOpenings(0.0, 1.5)
+    best = rollout.best_fixed(env, (BUMP,))
+    costs = {fr: episode_costs(env, FixedOpenings(*fr), BUMP)["cost"] for fr in
+             [(f, r) for f in rollout.OPENINGS for r in rollout.OPENINGS]}
+    assert costs[best] == min(costs.values()) < 1.5
