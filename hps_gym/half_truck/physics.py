@@ -115,50 +115,56 @@ def _roads(kinds, rps, prof, hp, i, t):
 
 
 @njit(cache=True, inline="always")
-def _rates(pv, hp, i, base, c, src, t, irf, icf, irr, icr, kinds, rps, prof, yt, dst):
-    """dst = dy/dt at the state base + c src and time t [s] (one RK4 stage); yt is
-    scratch (N_STATE,)."""
-    for m in range(N_STATE):
-        yt[m] = base[m] + c * src[m]
-    qf, dqf, qr, dqr = _roads(kinds, rps, prof, hp, i, t)
-    a0, a1, a2, a3 = accelerations(pv, hp, i, yt[0], yt[1], yt[2], yt[3], yt[4], yt[5],
-                                   yt[6], yt[7], irf, icf, irr, icr, qf, dqf, qr, dqr)
-    for m in range(4):
-        dst[m] = yt[4 + m]
-    dst[4], dst[5], dst[6], dst[7] = a0, a1, a2, a3
-
-
-@njit(cache=True, inline="always")
 def _advance_truck(pv, hp, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof, i,
                    rec):
-    """Advance truck i by nsub RK4 steps of h [s] from its time t[i] (see :func:`advance`)."""
+    """Advance truck i by nsub RK4 steps of h [s] from its time t[i] (see :func:`advance`).
+
+    The classical RK4 on the eight states held in scalars; the roads are evaluated at the
+    start, the middle and the end of each step (the end's reused as the next start).
+    """
     hh = 0.5 * h
     h6 = h / 6.0
-    y = s[i].copy()
-    k1 = np.zeros(N_STATE)
-    k2 = np.empty(N_STATE)
-    k3 = np.empty(N_STATE)
-    k4 = np.empty(N_STATE)
-    yt = np.empty(N_STATE)
+    z, th, zf, zr = s[i, 0], s[i, 1], s[i, 2], s[i, 3]
+    vz, vth, vf, vr = s[i, 4], s[i, 5], s[i, 6], s[i, 7]
     af, ar = area[i, 0], area[i, 1]
     record = rec.shape[1] >= nsub
+    qf0, dqf0, qr0, dqr0 = _roads(kinds, rps, prof, hp, i, t[i])
     for j in range(nsub):
         af = valve_step(af, cmd[i, 0], alpha, max_da)
         ar = valve_step(ar, cmd[i, 1], alpha, max_da)
         irf, icf = orifice_factors(pv, 2 * i, af)
         irr, icr = orifice_factors(pv, 2 * i + 1, ar)
         tj = t[i] + j * h
-        _rates(pv, hp, i, y, 0.0, k1, tj, irf, icf, irr, icr, kinds, rps, prof, yt, k1)
+        qfm, dqfm, qrm, dqrm = _roads(kinds, rps, prof, hp, i, tj + hh)
+        qf1, dqf1, qr1, dqr1 = _roads(kinds, rps, prof, hp, i, tj + h)
+        a1z, a1t, a1f, a1r = accelerations(pv, hp, i, z, th, zf, zr, vz, vth, vf, vr,
+                                           irf, icf, irr, icr, qf0, dqf0, qr0, dqr0)
         if record:
-            rec[i, j, 0] = k1[4] + hp[i, SEAT] * k1[5]
-            rec[i, j, 1] = k1[5]
-        _rates(pv, hp, i, y, hh, k1, tj + hh, irf, icf, irr, icr, kinds, rps, prof, yt, k2)
-        _rates(pv, hp, i, y, hh, k2, tj + hh, irf, icf, irr, icr, kinds, rps, prof, yt, k3)
-        _rates(pv, hp, i, y, h, k3, tj + h, irf, icf, irr, icr, kinds, rps, prof, yt, k4)
-        for m in range(N_STATE):
-            y[m] += h6 * (k1[m] + 2.0 * k2[m] + 2.0 * k3[m] + k4[m])
-    for m in range(N_STATE):
-        s[i, m] = y[m]
+            rec[i, j, 0] = a1z + hp[i, SEAT] * a1t
+            rec[i, j, 1] = a1t
+        vz2, vth2, vf2, vr2 = vz + hh * a1z, vth + hh * a1t, vf + hh * a1f, vr + hh * a1r
+        a2z, a2t, a2f, a2r = accelerations(pv, hp, i, z + hh * vz, th + hh * vth,
+                                           zf + hh * vf, zr + hh * vr, vz2, vth2, vf2, vr2,
+                                           irf, icf, irr, icr, qfm, dqfm, qrm, dqrm)
+        vz3, vth3, vf3, vr3 = vz + hh * a2z, vth + hh * a2t, vf + hh * a2f, vr + hh * a2r
+        a3z, a3t, a3f, a3r = accelerations(pv, hp, i, z + hh * vz2, th + hh * vth2,
+                                           zf + hh * vf2, zr + hh * vr2, vz3, vth3, vf3, vr3,
+                                           irf, icf, irr, icr, qfm, dqfm, qrm, dqrm)
+        vz4, vth4, vf4, vr4 = vz + h * a3z, vth + h * a3t, vf + h * a3f, vr + h * a3r
+        a4z, a4t, a4f, a4r = accelerations(pv, hp, i, z + h * vz3, th + h * vth3,
+                                           zf + h * vf3, zr + h * vr3, vz4, vth4, vf4, vr4,
+                                           irf, icf, irr, icr, qf1, dqf1, qr1, dqr1)
+        z += h6 * (vz + 2.0 * vz2 + 2.0 * vz3 + vz4)
+        th += h6 * (vth + 2.0 * vth2 + 2.0 * vth3 + vth4)
+        zf += h6 * (vf + 2.0 * vf2 + 2.0 * vf3 + vf4)
+        zr += h6 * (vr + 2.0 * vr2 + 2.0 * vr3 + vr4)
+        vz += h6 * (a1z + 2.0 * a2z + 2.0 * a3z + a4z)
+        vth += h6 * (a1t + 2.0 * a2t + 2.0 * a3t + a4t)
+        vf += h6 * (a1f + 2.0 * a2f + 2.0 * a3f + a4f)
+        vr += h6 * (a1r + 2.0 * a2r + 2.0 * a3r + a4r)
+        qf0, dqf0, qr0, dqr0 = qf1, dqf1, qr1, dqr1
+    s[i, 0], s[i, 1], s[i, 2], s[i, 3] = z, th, zf, zr
+    s[i, 4], s[i, 5], s[i, 6], s[i, 7] = vz, vth, vf, vr
     area[i, 0], area[i, 1] = af, ar
 
 
