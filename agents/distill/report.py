@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -73,6 +74,7 @@ def _round_table(curves: list[dict[str, str]]) -> list[str]:
     lines = [head, "|" + "---|" * (12 + len(plants))]
     for r in curves:
         load = r.get("load_1min", "")
+        load = "" if load in ("", "nan") else load
         lines.append(
             f"| {r['round']} | {float(r['beta']):g} | {int(r['labels']):,} | "
             f"{float(r['teacher_share']):.0%} | {float(r['label_wall_s']):.0f} | "
@@ -82,6 +84,26 @@ def _round_table(curves: list[dict[str, str]]) -> list[str]:
             + " | ".join(f"{float(r['val_objective_' + p]):+.2f}" for p in plants)
             + f" | {float(r['val_objective']):+.2f} |")
     return lines
+
+
+def _bar(records: Path, best: dict[str, str]) -> list[str]:
+    path = records / "laws.json"
+    if not path.is_file():
+        return []
+    laws = json.loads(path.read_text())
+    out = ["The bar on the same validation episodes (`laws.json`, written by `python "
+           f"scripts/time_to_quality.py --out {records.relative_to(ROOT)}`): the validation "
+           "best law of each plant, and the picked round against it:", "",
+           "| plant | best law | its validation objective | picked round | difference |",
+           "|---|---|---|---|---|"]
+    for plant, law in laws["best_law"].items():
+        key = f"val_objective_{plant}"
+        if key not in best:
+            continue
+        score = laws["scores"][plant][law]
+        mine = float(best[key])
+        out.append(f"| {plant} | {law} | {score:+.2f} | {mine:+.2f} | {mine - score:+.2f} |")
+    return [*out, ""]
 
 
 def _evaluation(name: str, evaluation: Path) -> list[str]:
@@ -178,6 +200,7 @@ def render(records: Path = RECORDS, evaluation: Path = EVALUATION, name: str = N
         f"Picked: round {summary['best_round']}. Labelled steps: {labels:,}; wall time of "
         f"the run: {float(summary['wall_time_s']) / 60:.1f} min.",
         "",
+        *_bar(records, summary["best"]),
     ]
     if step:
         lines += [f"Step of the exported policy (`predict` on one observation, numpy, "

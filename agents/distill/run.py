@@ -82,7 +82,9 @@ def _label_round(tasks: list[EpisodeTask], workers: int) -> list[dict[str, Any]]
         return list(pool.map(label_episode, tasks))
 
 
-def _save_labels(path: Path, episodes: list[dict[str, Any]]) -> None:
+def _save_labels(path: Path, episodes: list[dict[str, Any]], wall_s: float) -> None:
+    """The round's labels, with its labelling wall time and the load average at its end
+    (so a resumed run reports the labelling it reuses)."""
     from hps_gym.files import atomic_write
 
     arrays = {"obs": np.concatenate([e["obs"] for e in episodes]),
@@ -92,7 +94,9 @@ def _save_labels(path: Path, episodes: list[dict[str, Any]]) -> None:
               "return": np.array([e["return"] for e in episodes]),
               "mpc_p50_ms": np.array([e["mpc_p50_ms"] for e in episodes]),
               "mpc_p99_ms": np.array([e["mpc_p99_ms"] for e in episodes]),
-              "wall_s": np.array([e["wall_s"] for e in episodes])}
+              "wall_s": np.array([e["wall_s"] for e in episodes]),
+              "label_wall_s": np.array(wall_s),
+              "load_1min": np.array(os.getloadavg()[0])}
     with atomic_write(path) as fh:
         np.savez(fh, **arrays)
 
@@ -151,7 +155,7 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
     _write_yaml(out / "config.yml", cfg.to_dict())
     (out / "command.txt").write_text("hps-gym distill " + shlex.join(argv) + "\n")
     _write_yaml(out / "versions.yml", _versions())
-    t_start = time.perf_counter()
+    elapsed = 0.0  # labelling (as recorded with the labels), fits and validations [s]
     xs, ys, eps, rows = [], [], [], []
     student: Student | None = None
     folder: Path | None = None
@@ -159,16 +163,18 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
     n_ep = 0
     for r in range(cfg.rounds):
         path = out / "labels" / f"round_{r}.npz"
-        t0 = time.perf_counter()
         if not path.is_file():
             tasks = round_tasks(cfg, r, None if folder is None else str(folder))
             _note(f"round {r}: labelling {len(tasks)} episodes (beta {cfg.beta[r]:g}) in "
                   f"{cfg.workers} processes")
             path.parent.mkdir(parents=True, exist_ok=True)
-            _save_labels(path, _label_round(tasks, cfg.workers))
-        label_wall = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            episodes = _label_round(tasks, cfg.workers)
+            _save_labels(path, episodes, time.perf_counter() - t0)
         with np.load(path) as data:
             lab = {k: data[k] for k in data.files}
+        label_wall = float(lab.get("label_wall_s", np.nan))
+        t_fit = time.perf_counter()
         xs.append(lab["obs"])
         ys.append(lab["label"])
         eps.append(np.repeat(np.arange(n_ep, n_ep + len(lab["length"])), lab["length"]))
@@ -180,6 +186,7 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
                 "teacher": asdict(cfg.teacher), "labels": int(len(y))}
         folder = _export(student, out / f"round_{r}", cfg, meta)
         scores, passive = validate(folder, cfg, passive)
+        elapsed += label_wall + time.perf_counter() - t_fit
         row = {"round": r, "beta": cfg.beta[r], "episodes": n_ep, "labels": int(len(y)),
                "teacher_share": round(float(lab["teacher_played"].mean()), 4),
                "label_wall_s": round(label_wall, 1),
@@ -190,8 +197,8 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
                **{k: round(v, 6) if isinstance(v, float) else v for k, v in rec.items()},
                "updates_per_s": round(rec["updates"] / max(rec["fit_wall_s"], 1e-9), 1),
                **{k: round(v, 4) for k, v in scores.items()},
-               "load_1min": round(os.getloadavg()[0], 2),
-               "wall_time_s": round(time.perf_counter() - t_start, 1)}
+               "load_1min": round(float(lab.get("load_1min", np.nan)), 2),
+               "wall_time_s": round(elapsed, 1)}
         rows.append(row)
         _write_curve(out / "curves.csv", rows)
         _note(f"round {r}: {len(y):,} labels, fit mse {rec['train_mse']:.4f} / held-out "
