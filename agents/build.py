@@ -78,6 +78,11 @@ def make_vec_env(cfg: TrainConfig, seed: int, n_envs: int | None = None,
     variants = variant_kwargs(cfg)
     per = max(1, n // len(variants))
     parts = [_one_vec_env(kw, per, kind or cfg.vec_env) for kw in variants]
+    if cfg.residual:  # the law runs inside each variant's env, on its raw observations
+        from .residual import ResidualVecEnv, residual_law
+
+        parts = [ResidualVecEnv(p, residual_law(cfg.residual, kw))
+                 for p, kw in zip(parts, variants)]
     venv = parts[0] if len(parts) == 1 else ConcatVecEnv(parts)
     venv = VecMonitor(venv)
     if cfg.frame_stack > 1:
@@ -252,9 +257,13 @@ def resolve_policy_kwargs(cfg: TrainConfig) -> dict[str, Any]:
 
 
 def algo_class(cfg: TrainConfig) -> type:
-    """The SB3 algorithm class of a config."""
+    """The SB3 algorithm class of a config (a residual config: :class:`ResidualTD3`)."""
     import stable_baselines3
 
+    if cfg.residual:
+        from .residual import ResidualTD3
+
+        return ResidualTD3
     return getattr(stable_baselines3, cfg.algo_class_name)
 
 
@@ -263,6 +272,7 @@ def build_model(cfg: TrainConfig, env: VecEnv, seed: int,
     """A new SB3 model for a config on an (already normalised) env."""
     cls = algo_class(cfg)
     n_actions = int(np.prod(env.action_space.shape or (1,)))
+    extra = {"critic_warmup": int(cfg.residual["critic_warmup"])} if cfg.residual else {}
     return cls(cfg.policy, env, seed=seed, verbose=cfg.verbose, device="cpu",
                tensorboard_log=tensorboard_log, policy_kwargs=resolve_policy_kwargs(cfg),
-               **resolve_hyperparameters(cfg, n_actions))
+               **resolve_hyperparameters(cfg, n_actions), **extra)

@@ -102,11 +102,14 @@ def validation_scenarios(variants: list[dict[str, Any]], which: str = "validatio
             ``"validation_small"`` (three of them, for tests) or ``"suite"``: the
             benchmark's validation split (:func:`hps_gym.analysis.suite.validation_scenarios`:
             both plants, each strut and load, with the benchmark's default reward and
-            plant parameters; only the :data:`OBSERVATION_KEYS` of ``env_kwargs`` are kept).
+            plant parameters; only the :data:`OBSERVATION_KEYS` of ``env_kwargs`` are kept);
+            ``"suite_paper"`` / ``"suite_field"``: that plant's half of it.
         env_kwargs: The config's common env keywords (for ``"suite"``).
     """
     if which == "suite":
         return suite_scenarios(env_kwargs or {})
+    if which.startswith("suite_"):  # one plant's part of the split (a specialist)
+        return suite_scenarios(env_kwargs or {}, plants=(which[len("suite_"):],))
     roads = VALIDATION_ROADS if which == "validation" else VALIDATION_ROADS[::4]
     return [{**kw, "road": dict(road)} for kw in variants for road in roads]
 
@@ -215,6 +218,9 @@ class TrainingCallback(BaseCallback):
         self.on_validation = tuple(on_validation)
         self.echo = echo
         self.passive: dict[str, np.ndarray] | None = None
+        self.residual: Any = None
+        """A residual run's law (:class:`hps_gym.controllers.residual.ResidualLaw`): the
+        validation acts with ``clip(law(obs) + scale * policy(obs))``."""
         self._stack: Any = None
         self._t0 = 0.0
         self._last_eval = 0
@@ -250,13 +256,19 @@ class TrainingCallback(BaseCallback):
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         """The current policy on raw observations (stacked as in training, normalised
-        with the current stats)."""
+        with the current stats; a residual run: added to its law)."""
+        raw = obs
         if self._stack is not None:
             obs = self._stack(obs)
         venv = self.model.get_vec_normalize_env()
         if venv is not None:
             obs = venv.normalize_obs(obs)
         action, _ = self.model.predict(obs, deterministic=self.deterministic)
+        if self.residual is not None:
+            from hps_gym.controllers.residual import base_actions, residual_action
+
+            return residual_action(base_actions(self.residual.base, raw), action,
+                                   self.residual.scale)
         return action
 
     def evaluate(self) -> dict[str, float]:

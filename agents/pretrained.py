@@ -26,8 +26,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-__all__ = ["PRETRAINED_DIR", "DEFAULT_AGENT", "ExportedPolicy", "FrameStack", "available",
-           "export_policy", "load", "load_pretrained", "write_exported"]
+__all__ = ["PRETRAINED_DIR", "DEFAULT_AGENT", "ExportedPolicy", "FrameStack",
+           "ResidualExportedPolicy", "available", "export_policy", "load", "load_pretrained",
+           "write_exported"]
 
 PRETRAINED_DIR = Path(__file__).resolve().parent / "pretrained"
 """Folder of the shipped agents (one sub-folder each)."""
@@ -183,6 +184,45 @@ class ExportedPolicy:
             y = np.tanh(y)
             y = self.low + (0.5 * (y + 1.0)) * (self.high - self.low)
         y = np.clip(y, self.low, self.high).astype(np.float32)
+        return (y[0] if single else y), None
+
+
+class ResidualExportedPolicy(ExportedPolicy):
+    """An exported residual agent: its network's correction added to the law it corrects.
+
+    ``predict`` returns ``clip(law(obs) + scale * net(obs), -1, 1)``
+    (:mod:`hps_gym.controllers.residual`); the law (key, every gain, the scale) is stored
+    in ``agent.yml`` under ``residual``, so the agent is self-contained.
+
+    Args:
+        *args: :class:`ExportedPolicy`'s.
+        residual: ``{law, scale, gains}``.
+        **kwargs: :class:`ExportedPolicy`'s.
+    """
+
+    def __init__(self, *args: Any, residual: dict[str, Any], **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        from hps_gym.controllers.residual import ResidualLaw
+
+        if self.frame_stack != 1:
+            raise ValueError("a residual agent with frame stacking is not supported")
+        self.residual_spec = dict(residual)
+        self.law = ResidualLaw.from_spec(self.residual_spec, self.env_kwargs)
+
+    def correction(self, observation: np.ndarray) -> np.ndarray:
+        """The network's correction in [-1, 1] (before ``scale``), (1,) or (n, 1)."""
+        return super().predict(observation)[0]
+
+    def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, None]:
+        """The law plus the scaled correction (SB3's signature, as :class:`ExportedPolicy`)."""
+        from hps_gym.controllers.residual import base_actions, residual_action
+
+        obs = np.asarray(observation)
+        single = obs.ndim == 1
+        batch = obs.reshape(1, -1) if single else obs
+        y = residual_action(base_actions(self.law.base, batch), self.correction(batch),
+                            self.law.scale)
         return (y[0] if single else y), None
 
 
@@ -348,9 +388,12 @@ def load_exported(folder: str | Path) -> ExportedPolicy:
     meta = {k: v for k, v in info.items()
             if k not in ("activations", "output", "env_kwargs", "frame_stack")}
     meta["name"] = folder.parent.name if folder.name == "export" else folder.name
-    return ExportedPolicy(layers, info["activations"], info["output"], mean, var,
-                          info["clip_obs"], info["epsilon"], low, high,
-                          info.get("env_kwargs") or {}, meta, int(info.get("frame_stack", 1)))
+    args = (layers, info["activations"], info["output"], mean, var, info["clip_obs"],
+            info["epsilon"], low, high, info.get("env_kwargs") or {}, meta,
+            int(info.get("frame_stack", 1)))
+    if info.get("residual"):
+        return ResidualExportedPolicy(*args, residual=info["residual"])
+    return ExportedPolicy(*args)
 
 
 def load(path: str | Path) -> ExportedPolicy:

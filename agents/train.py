@@ -306,6 +306,10 @@ def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool 
                                 wall_offset=wall0, deterministic=cfg.eval["deterministic"],
                                 best_reward=best0, on_validation=callbacks,
                                 echo=echo and not progress)
+    if cfg.residual:
+        from .residual import residual_law
+
+        callback.residual = residual_law(cfg.residual, shipped_env_kwargs(cfg))
     ckpt.callback = callback
     remaining = max(0, cfg.n_timesteps - done0)
     _sigterm_to_interrupt()
@@ -342,6 +346,7 @@ def finish(run_dir: Path, cfg: TrainConfig, model: Any, callback: Any,
         "wall_time_s": round(callback.wall_time, 1),
         "steps_per_s": round(model.num_timesteps / max(callback.wall_time, 1e-9), 1),
         "process_cpu_time_s": round(time.process_time(), 1),
+        **_update_figures(model, callback.wall_time),
         "final": {k: float(v) for k, v in rows[-1].items() if k.startswith("val_")} if rows
         else {},
         "best": {k: float(v) for k, v in best_row.items()
@@ -352,9 +357,20 @@ def finish(run_dir: Path, cfg: TrainConfig, model: Any, callback: Any,
         else ""
     meta = {"name": f"{cfg.algo}", "algo": cfg.algo, "seed": cfg.seed, "command": command,
             "training": summary, "config": cfg.to_dict()}
+    if cfg.residual:  # the export computes the law itself (agents.pretrained)
+        meta["residual"] = {k: cfg.residual[k] for k in ("law", "scale", "gains")}
     export_policy(best_model, best_norm, run_dir / "export", shipped_env_kwargs(cfg), meta,
                   frame_stack=cfg.frame_stack)
     return summary
+
+
+def _update_figures(model: Any, wall_time: float) -> dict[str, Any]:
+    """Gradient updates of the run, per second of wall time and per env step."""
+    from .updates import gradient_updates
+
+    n = gradient_updates(model, int(model.num_timesteps))
+    return {"gradient_updates": n, "updates_per_s": round(n / max(wall_time, 1e-9), 1),
+            "update_to_data": round(n / max(1, int(model.num_timesteps)), 4)}
 
 
 def _objective(row: dict[str, Any]) -> float:

@@ -51,11 +51,12 @@ class TrainConfig:
     env_variants: list[dict[str, Any]] = field(default_factory=list)
     """Optional list of env keyword sets (e.g. axle and load) merged over ``env_kwargs``;
     the parallel envs are split evenly between them. Empty: one variant."""
-    benchmark_env: bool = False
+    benchmark_env: Any = False
     """Train on the benchmark's training env (:func:`hps_gym.analysis.benchmark_env_kwargs`):
     its roads (``env_kwargs.road``) and its plants, struts and payloads (``env_variants``),
-    filled in at validation (the resolved config lists them and says false). Excludes
-    ``env_kwargs.road``, ``env_variants`` and ``randomize``."""
+    filled in at validation (the resolved config lists them and says false). A plant name
+    (``paper``, ``field``) instead of ``true``: that plant's variants only (a specialist).
+    Excludes ``env_kwargs.road``, ``env_variants`` and ``randomize``."""
     frame_stack: int = 1
     """Observation history: the policy sees the last ``frame_stack`` observations side
     by side (SB3's VecFrameStack, oldest first; zeros before the episode's first step);
@@ -81,6 +82,11 @@ class TrainConfig:
     """Seed of the run (env resets, network init, SB3)."""
     torch_threads: int = 1
     """``torch.set_num_threads`` of the training process."""
+    residual: dict[str, Any] = field(default_factory=dict)
+    """Residual policy over a classical law (:mod:`agents.residual`): ``law`` (an
+    observation-only law key), ``scale`` (the correction's full scale), ``critic_warmup``
+    (gradient updates of the critics only before the actor moves) and ``gains`` (resolved
+    at validation from the plant's tuned file). Empty: a policy from scratch."""
     verbose: int = 0
     """SB3 verbosity."""
     progress_bar: Any = "auto"

@@ -25,7 +25,7 @@ NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma",
 EVAL_KEYS = ("freq", "n_episodes_per_scenario", "deterministic", "scenarios")
 """Keys of ``eval`` (:attr:`~agents.config.schema.TrainConfig.eval`)."""
 
-EVAL_SCENARIOS = ("validation", "validation_small", "suite")
+EVAL_SCENARIOS = ("validation", "validation_small", "suite", "suite_paper", "suite_field")
 """Validation sets (:func:`agents.callbacks.validation_scenarios`)."""
 
 
@@ -74,14 +74,38 @@ def validate(entry: Mapping[str, Any]) -> TrainConfig:
     cfg.eval = _check_eval(mapping("eval", cfg.eval))
     cfg.policy_kwargs = check_policy_kwargs(algo, mapping("policy_kwargs", cfg.policy_kwargs))
     cfg.hyperparameters = check_hyper(algo, mapping("hyperparameters", cfg.hyperparameters))
+    cfg.residual = _check_residual(cfg)
     return cfg
+
+
+def _check_residual(cfg: TrainConfig) -> dict[str, Any]:
+    """``residual``: checked, its law's gains resolved (:func:`agents.residual.check_residual`)."""
+    if not cfg.residual:
+        return {}
+    from ..residual import check_residual
+    from .variants import variant_kwargs
+
+    variants = variant_kwargs(cfg)
+    plants = {v.get("plant", "paper") for v in variants}
+    try:
+        return check_residual(cfg.residual, cfg.algo, plants, variants[0])
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
 
 
 def _expand_benchmark_env(cfg: TrainConfig) -> None:
     """``benchmark_env: true``: the benchmark's training roads and variants, filled in."""
-    if not isinstance(cfg.benchmark_env, bool):
+    plant = None
+    if isinstance(cfg.benchmark_env, str):
+        from hps_gym import params
+
+        if cfg.benchmark_env not in params.PLANTS:
+            raise ConfigError(f"benchmark_env={cfg.benchmark_env!r} must be true, false or a "
+                              f"plant ({sorted(params.PLANTS)})")
+        plant = cfg.benchmark_env
+    elif not isinstance(cfg.benchmark_env, bool):
         raise ConfigError(f"benchmark_env={cfg.benchmark_env!r} must be true or false")
-    if not cfg.benchmark_env:
+    elif not cfg.benchmark_env:
         return
     taken = [k for k, v in (("env_kwargs.road", "road" in cfg.env_kwargs),
                             ("env_kwargs.variants", "variants" in cfg.env_kwargs),
@@ -93,7 +117,8 @@ def _expand_benchmark_env(cfg: TrainConfig) -> None:
 
     bench = benchmark_env_kwargs()
     cfg.env_kwargs = {**cfg.env_kwargs, "road": bench["road"]}
-    cfg.env_variants = [dict(v) for v in bench["variants"]]
+    cfg.env_variants = [dict(v) for v in bench["variants"]
+                        if plant is None or v["plant"] == plant]
     cfg.benchmark_env = False
 
 

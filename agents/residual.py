@@ -1,0 +1,202 @@
+"""Residual RL over a tuned classical law: the env wrapper, the TD3 variant, the spec.
+
+A config with a ``residual`` section (``{law, scale, critic_warmup, gains}``) trains a
+correction to the law instead of a policy from scratch:
+
+* :class:`ResidualVecEnv` runs the law batched inside the training env: the agent's action
+  ``r`` in [-1, 1] becomes the env action ``clip(law(obs) + scale r, -1, 1)``
+  (:func:`hps_gym.controllers.residual.residual_action`), the law reading the raw
+  observation of each car;
+* :class:`ResidualTD3` is SB3's TD3 whose actor's last layer starts at zero (so the
+  untrained agent *is* the law), whose exploration before ``learning_starts`` is the
+  law plus the action noise (not uniform random corrections), and whose first
+  ``critic_warmup`` gradient updates train the critics only, on the law's own
+  transitions, before the actor moves;
+* the export (``agents.pretrained``) stores the spec beside the network, so a shipped
+  residual agent computes the law itself.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import torch as th
+import torch.nn.functional as F
+from stable_baselines3 import TD3
+from stable_baselines3.common.utils import polyak_update
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
+
+from hps_gym.controllers.residual import ResidualLaw, base_actions, residual_action
+
+__all__ = ["RESIDUAL_KEYS", "ResidualTD3", "ResidualVecEnv", "zero_last_layer"]
+
+RESIDUAL_KEYS = ("law", "scale", "critic_warmup", "gains")
+"""Keys of a config's ``residual`` section."""
+
+
+class ResidualVecEnv(VecEnvWrapper):
+    """The law plus the agent's scaled correction as the env action.
+
+    Args:
+        venv: The raw (un-normalised) vector env of one plant variant.
+        law: The residual spec's law (a :class:`ResidualLaw`; its own residual unused).
+    """
+
+    def __init__(self, venv: VecEnv, law: ResidualLaw) -> None:
+        super().__init__(venv)
+        self.law = law
+        self._obs: np.ndarray | None = None
+
+    def reset(self) -> np.ndarray:
+        """Reset, keeping the observations the law reads next."""
+        obs = self.venv.reset()
+        self._obs = np.asarray(obs)
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        """Send ``clip(law(obs) + scale * actions, -1, 1)``."""
+        assert self._obs is not None, "reset before step"
+        env_actions = residual_action(base_actions(self.law.base, self._obs), actions,
+                                      self.law.scale)
+        self.venv.step_async(env_actions)
+
+    def step_wait(self) -> Any:
+        """Step, keeping the new observations (already reset where an episode ended)."""
+        obs, rew, done, infos = self.venv.step_wait()
+        self._obs = np.asarray(obs)
+        return obs, rew, done, infos
+
+
+def zero_last_layer(mu: th.nn.Module) -> None:
+    """Set the last linear layer of an actor network to zero (weights and bias)."""
+    last = [m for m in mu.modules() if isinstance(m, th.nn.Linear)][-1]
+    with th.no_grad():
+        last.weight.zero_()
+        last.bias.zero_()
+
+
+class ResidualTD3(TD3):
+    """TD3 for a residual over a law: zero-initialised actor, critic warm-up.
+
+    Args:
+        *args: TD3's.
+        critic_warmup: Gradient updates that train the critics only (the actor and its
+            target stay at their initial, zero-output weights).
+        **kwargs: TD3's.
+    """
+
+    def __init__(self, *args: Any, critic_warmup: int = 0, **kwargs: Any) -> None:
+        self.critic_warmup = int(critic_warmup)
+        super().__init__(*args, **kwargs)
+
+    def _setup_model(self) -> None:
+        super()._setup_model()
+        zero_last_layer(self.actor.mu)
+        zero_last_layer(self.actor_target.mu)
+
+    def _sample_action(self, learning_starts: int, action_noise: Any = None,
+                       n_envs: int = 1) -> tuple[np.ndarray, np.ndarray]:
+        # never uniform random corrections: the policy (zero at first = the law) + noise
+        return super()._sample_action(0, action_noise, n_envs)
+
+    def train(self, gradient_steps: int, batch_size: int = 100) -> None:
+        """TD3's update (SB3 2.x), the actor held still for the first ``critic_warmup``."""
+        self.policy.set_training_mode(True)
+        self._update_learning_rate([self.actor.optimizer, self.critic.optimizer])
+        actor_losses, critic_losses = [], []
+        for _ in range(gradient_steps):
+            self._n_updates += 1
+            data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
+            discounts = data.discounts if data.discounts is not None else self.gamma
+            with th.no_grad():
+                noise = data.actions.clone().data.normal_(0, self.target_policy_noise)
+                noise = noise.clamp(-self.target_noise_clip, self.target_noise_clip)
+                next_actions = (self.actor_target(data.next_observations) + noise).clamp(-1, 1)
+                next_q = th.cat(self.critic_target(data.next_observations, next_actions), dim=1)
+                next_q, _ = th.min(next_q, dim=1, keepdim=True)
+                target_q = data.rewards + (1 - data.dones) * discounts * next_q
+            current_q = self.critic(data.observations, data.actions)
+            critic_loss = sum(F.mse_loss(q, target_q) for q in current_q)
+            critic_losses.append(float(critic_loss.item()))
+            self.critic.optimizer.zero_grad()
+            critic_loss.backward()
+            self.critic.optimizer.step()
+            if self._n_updates % self.policy_delay == 0:
+                warm = self._n_updates <= self.critic_warmup
+                if not warm:
+                    actor_loss = -self.critic.q1_forward(
+                        data.observations, self.actor(data.observations)).mean()
+                    actor_losses.append(float(actor_loss.item()))
+                    self.actor.optimizer.zero_grad()
+                    actor_loss.backward()
+                    self.actor.optimizer.step()
+                polyak_update(self.critic.parameters(), self.critic_target.parameters(), self.tau)
+                polyak_update(self.critic_batch_norm_stats, self.critic_batch_norm_stats_target,
+                              1.0)
+                if not warm:
+                    polyak_update(self.actor.parameters(), self.actor_target.parameters(),
+                                  self.tau)
+                    polyak_update(self.actor_batch_norm_stats,
+                                  self.actor_batch_norm_stats_target, 1.0)
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        if actor_losses:
+            self.logger.record("train/actor_loss", float(np.mean(actor_losses)))
+        self.logger.record("train/critic_loss", float(np.mean(critic_losses)))
+
+
+def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[str, Any]
+                   ) -> dict[str, Any]:
+    """Check a config's ``residual`` section and resolve the law's gains into it.
+
+    Args:
+        value: The section given (empty or None: no residual).
+        algo: The config's algorithm (only ``td3``).
+        plants: The plants trained on (exactly one: the gains are per plant).
+        env_kwargs: Env keywords of one variant (the plant and observation).
+
+    Returns:
+        ``{law, scale, critic_warmup, gains}``, every gain of the law given explicitly (the
+        plant's tuned file, then the section's ``gains``), or ``{}``.
+
+    Raises:
+        ValueError: an unknown key, a bad value, a law that is not observation-only,
+            another algorithm than TD3, or several plants.
+    """
+    from hps_gym.controllers.residual import check_base, resolved_gains
+
+    if not value:
+        return {}
+    if not isinstance(value, Mapping):
+        raise ValueError(f"residual={value!r} must be a mapping")
+    unknown = sorted(set(value) - set(RESIDUAL_KEYS))
+    if unknown:
+        raise ValueError(f"unknown residual key(s) {unknown}; valid: {list(RESIDUAL_KEYS)}")
+    if algo != "td3":
+        raise ValueError(f"residual: algo={algo!r}; only td3 (ResidualTD3)")
+    if len(plants) != 1:
+        raise ValueError(f"residual: train on one plant (the law's gains are per plant); "
+                         f"got {sorted(plants)}")
+    if "law" not in value:
+        raise ValueError("residual.law is missing")
+    law = str(value["law"])
+    check_base(law)
+    scale = value.get("scale", 0.5)
+    if isinstance(scale, bool) or not isinstance(scale, (int, float)) \
+            or not (math.isfinite(scale) and 0.0 < scale <= 2.0):
+        raise ValueError(f"residual.scale={scale!r} must be a number in (0, 2]")
+    warm = value.get("critic_warmup", 0)
+    if isinstance(warm, bool) or not isinstance(warm, int) or warm < 0:
+        raise ValueError(f"residual.critic_warmup={warm!r} must be an integer >= 0")
+    gains = value.get("gains") or {}
+    if not isinstance(gains, Mapping):
+        raise ValueError(f"residual.gains={gains!r} must be a mapping")
+    return {"law": law, "scale": float(scale), "critic_warmup": int(warm),
+            "gains": resolved_gains(law, dict(env_kwargs), gains)}
+
+
+def residual_law(spec: Mapping[str, Any], env_kwargs: Mapping[str, Any]) -> ResidualLaw:
+    """The spec's law (no correction yet) for env keywords."""
+    return ResidualLaw.from_spec(spec, dict(env_kwargs))
