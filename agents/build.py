@@ -272,7 +272,8 @@ def build_model(cfg: TrainConfig, env: VecEnv, seed: int,
     """A new SB3 model for a config on an (already normalised) env."""
     cls = algo_class(cfg)
     n_actions = int(np.prod(env.action_space.shape or (1,)))
-    extra = {"critic_warmup": int(cfg.residual["critic_warmup"])} if cfg.residual else {}
+    extra = {k: cfg.residual[k] for k in ("critic_warmup", "actor_l2", "actor_lr_factor")
+             if k in cfg.residual}
     return cls(cfg.policy, env, seed=seed, verbose=cfg.verbose, device="cpu",
                tensorboard_log=tensorboard_log, policy_kwargs=resolve_policy_kwargs(cfg),
                **resolve_hyperparameters(cfg, n_actions), **extra)

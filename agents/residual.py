@@ -33,7 +33,7 @@ from hps_gym.controllers.residual import ResidualLaw, base_actions, residual_act
 
 __all__ = ["RESIDUAL_KEYS", "ResidualTD3", "ResidualVecEnv", "zero_last_layer"]
 
-RESIDUAL_KEYS = ("law", "scale", "critic_warmup", "gains")
+RESIDUAL_KEYS = ("law", "scale", "critic_warmup", "gains", "actor_l2", "actor_lr_factor")
 """Keys of a config's ``residual`` section."""
 
 
@@ -85,11 +85,19 @@ class ResidualTD3(TD3):
         *args: TD3's.
         critic_warmup: Gradient updates that train the critics only (the actor and its
             target stay at their initial, zero-output weights).
+        actor_l2: Weight of the mean squared correction in the actor's loss; with it, the
+            Q term is divided by the batch's mean |Q| (as TD3+BC, Fujimoto & Gu 2021), so
+            the weight is scale-free: the correction leaves zero only where the critic
+            sees a gain worth it. 0: TD3's loss.
+        actor_lr_factor: The actor's learning rate as a multiple of the critic's.
         **kwargs: TD3's.
     """
 
-    def __init__(self, *args: Any, critic_warmup: int = 0, **kwargs: Any) -> None:
+    def __init__(self, *args: Any, critic_warmup: int = 0, actor_l2: float = 0.0,
+                 actor_lr_factor: float = 1.0, **kwargs: Any) -> None:
         self.critic_warmup = int(critic_warmup)
+        self.actor_l2 = float(actor_l2)
+        self.actor_lr_factor = float(actor_lr_factor)
         super().__init__(*args, **kwargs)
 
     def _setup_model(self) -> None:
@@ -106,6 +114,8 @@ class ResidualTD3(TD3):
         """TD3's update (SB3 2.x), the actor held still for the first ``critic_warmup``."""
         self.policy.set_training_mode(True)
         self._update_learning_rate([self.actor.optimizer, self.critic.optimizer])
+        for group in self.actor.optimizer.param_groups:
+            group["lr"] = group["lr"] * self.actor_lr_factor
         actor_losses, critic_losses = [], []
         for _ in range(gradient_steps):
             self._n_updates += 1
@@ -127,8 +137,13 @@ class ResidualTD3(TD3):
             if self._n_updates % self.policy_delay == 0:
                 warm = self._n_updates <= self.critic_warmup
                 if not warm:
-                    actor_loss = -self.critic.q1_forward(
-                        data.observations, self.actor(data.observations)).mean()
+                    pi = self.actor(data.observations)
+                    q = self.critic.q1_forward(data.observations, pi)
+                    if self.actor_l2 > 0.0:
+                        actor_loss = -q.mean() / q.abs().mean().detach().clamp_min(1e-6) \
+                            + self.actor_l2 * (pi ** 2).mean()
+                    else:
+                        actor_loss = -q.mean()
                     actor_losses.append(float(actor_loss.item()))
                     self.actor.optimizer.zero_grad()
                     actor_loss.backward()
@@ -190,10 +205,17 @@ def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[
     warm = value.get("critic_warmup", 0)
     if isinstance(warm, bool) or not isinstance(warm, int) or warm < 0:
         raise ValueError(f"residual.critic_warmup={warm!r} must be an integer >= 0")
+    extra = {}
+    for key, default in (("actor_l2", 0.0), ("actor_lr_factor", 1.0)):
+        v = value.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
+                math.isfinite(v) and v >= 0.0):
+            raise ValueError(f"residual.{key}={v!r} must be a number >= 0")
+        extra[key] = float(v)
     gains = value.get("gains") or {}
     if not isinstance(gains, Mapping):
         raise ValueError(f"residual.gains={gains!r} must be a mapping")
-    return {"law": law, "scale": float(scale), "critic_warmup": int(warm),
+    return {"law": law, "scale": float(scale), "critic_warmup": int(warm), **extra,
             "gains": resolved_gains(law, dict(env_kwargs), gains)}
 
 
