@@ -107,8 +107,8 @@ def compare(agent_path: str, law: str, plant: str, seeds: int) -> dict[str, Any]
             "law_objective": round(float(np.mean(obj_law)), 4),
             "paired_difference_over_episodes": t_interval(diffs),
             "paired_difference_over_seeds": {
-                "mean": round(float(per_seed.mean), 4), "lo": round(float(per_seed.lo), 4),
-                "hi": round(float(per_seed.hi), 4), "n": len({int(r["seed"]) for r in sub})},
+                "mean": round(float(per_seed.mean), 4), "lo": round(float(per_seed.low), 4),
+                "hi": round(float(per_seed.high), 4), "n": len({int(r["seed"]) for r in sub})},
             "by_road_type": {k: t_interval(v) for k, v in sorted(fam.items())},
             "episodes_agent_better": int(np.sum(np.asarray(diffs) > 0)),
         }

@@ -81,8 +81,12 @@ def test_config_resolves_the_law_and_one_plant() -> None:
         _cfg(**{"residual.law": "hybrid"})
     with pytest.raises(ConfigError, match="one plant"):
         _cfg(benchmark_env="true")
-    with pytest.raises(ConfigError, match="td3"):
-        _cfg(algo="sac")
+    from agents.residual import check_residual
+
+    with pytest.raises(ValueError, match="td3"):
+        check_residual({"law": "mixed_sh_add"}, "sac", {"paper"}, ENV)
+    with pytest.raises(ValueError, match="unknown residual key"):
+        check_residual({"law": "mixed_sh_add", "sclae": 1.0}, "td3", {"paper"}, ENV)
 
 
 # --- training pieces -------------------------------------------------------------------
