@@ -7,7 +7,7 @@
 # on the law's own transitions (plus the exploration noise), before the actor moves.
 # The actor's loss is -Q / mean|Q| + 0.2 mean(pi^2) (TD3+BC's normalisation), its learning
 # rate 0.3 x the critic's; exploration noise 0.3 (0.15 in opening) so that the critics see
-# the actions' effect, and 3-step returns. Without the regulariser the first run (docs/agents/v3/runs/noreg-s0) fell
+# the actions' effect, and 3-step returns. Without the regulariser the first run (docs/agents/v3/records/noreg-s0) fell
 # from the law's +44.6 % to +39.2 % as soon as the actor moved.
 # Update-to-data ratio 1: 8 cars, train_freq 1, gradient_steps 8 (one update per env step).
 # Validated on the paper half of the benchmark's validation split (suite_paper).
