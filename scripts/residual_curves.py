@@ -1,13 +1,13 @@
 """Validation objective of residual runs against wall time and against gradient updates.
 
-Reads each run's committed ``curves.csv`` (docs/agents/v3/runs/NAME) and draws the
+Reads each run's committed ``curves.csv`` (docs/agents/v3/records/NAME) and draws the
 validation objective [% vs passive] against training wall time [min] and against
 gradient updates, with the law's own score (the run's step-0 validation: the untrained
 residual is the law) as a dashed line.
 
 Usage::
 
-    python scripts/residual_curves.py docs/agents/v3/runs/fast-paper-s* \\
+    python scripts/residual_curves.py docs/agents/v3/records/fast-paper-s* \\
         --out docs/agents/v3/fast_paper_curves.png
 """
 
