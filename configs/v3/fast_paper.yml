@@ -7,8 +7,9 @@
 # on the law's own transitions (plus the exploration noise), before the actor moves.
 # The actor's loss is -Q / mean|Q| + 0.2 mean(pi^2) (TD3+BC's normalisation), its learning
 # rate 0.3 x the critic's; exploration noise 0.3 (0.15 in opening) so that the critics see
-# the actions' effect, and 3-step returns. Without the regulariser the first run (docs/agents/v3/records/noreg-s0) fell
-# from the law's +44.6 % to +39.2 % as soon as the actor moved.
+# the actions' effect, and 3-step returns. Without the regulariser the first run
+# (docs/agents/v3/records/noreg-s0) fell from the law's +44.6 % to +39.2 % as soon as the
+# actor moved. Result (3 seeds): it does not beat the law (docs/agents-v3.md).
 # Update-to-data ratio 1: 8 cars, train_freq 1, gradient_steps 8 (one update per env step).
 # Validated on the paper half of the benchmark's validation split (suite_paper).
 #   hps-gym train --config v3/fast_paper --seed 0 --out runs/v3-fast-paper-s0
