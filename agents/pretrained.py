@@ -69,15 +69,15 @@ class FrameStack:
         single = obs.ndim == 1
         x = obs.reshape(1, -1) if single else obs
         d = x.shape[1]
-        if self._buf is None or self._buf.shape != (x.shape[0], d * self.n):
-            self._buf = np.zeros((x.shape[0], d * self.n), dtype=np.float32)
+        buf = self._buf
+        if buf is None or buf.shape != (x.shape[0], d * self.n):
+            buf = self._buf = np.zeros((x.shape[0], d * self.n), dtype=np.float32)
         else:
-            self._buf = np.roll(self._buf, -d, axis=1)
+            buf[:, :-d] = buf[:, d:]  # shift the history one observation to the left
             if episode_start is not None:
-                self._buf[np.asarray(episode_start, dtype=bool).reshape(-1)] = 0.0
-        self._buf[:, -d:] = x
-        out = self._buf.copy()
-        return out[0] if single else out
+                buf[np.asarray(episode_start, dtype=bool).reshape(-1)] = 0.0
+        buf[:, -d:] = x
+        return buf[0].copy() if single else buf.copy()
 
 
 class ExportedPolicy:
@@ -124,6 +124,7 @@ class ExportedPolicy:
         self.name = str(self.meta.get("name", "agent"))
         self.frame_stack = int(frame_stack)
         self._stack = FrameStack(self.frame_stack) if self.frame_stack > 1 else None
+        self._obs_std = None if self.obs_var is None else np.sqrt(self.obs_var + self.epsilon)
 
     def reset(self) -> None:
         """Forget the observation history (a no-op without frame stacking)."""
@@ -150,8 +151,7 @@ class ExportedPolicy:
         """Raw observations -> the normalised float32 input of the network."""
         obs = np.asarray(obs)
         if self.obs_mean is not None:
-            obs = np.clip((obs - self.obs_mean) / np.sqrt(self.obs_var + self.epsilon),
-                          -self.clip_obs, self.clip_obs)
+            obs = np.clip((obs - self.obs_mean) / self._obs_std, -self.clip_obs, self.clip_obs)
         return obs.astype(np.float32)
 
     def forward(self, x: np.ndarray) -> np.ndarray:
