@@ -71,7 +71,7 @@ def _round_table(curves: list[dict[str, str]]) -> list[str]:
     head = ("| round | beta | labels | teacher played | labelling wall [s] | load | MPC step "
             "p50 / p99 [ms] | fit updates | updates/s | held-out mse | validation objective "
             + " | ".join(plants) + " | mean |")
-    lines = [head, "|" + "---|" * (12 + len(plants))]
+    lines = [head, "|" + "---|" * (11 + len(plants))]
     for r in curves:
         load = r.get("load_1min", "")
         load = "" if load in ("", "nan") else load
@@ -84,6 +84,28 @@ def _round_table(curves: list[dict[str, str]]) -> list[str]:
             + " | ".join(f"{float(r['val_objective_' + p]):+.2f}" for p in plants)
             + f" | {float(r['val_objective']):+.2f} |")
     return lines
+
+
+def _step_cost(path: Path, name: str) -> list[str]:
+    if not path.is_file():
+        return []
+    rec = json.loads(path.read_text())
+    cp = rec["cartpole_step_us"]
+    lines = ["## Step time", "",
+             "Every `predict` on one observation of a 2 s episode, timed on its own, beside "
+             "CartPole-v1's `step` in the same run (`python scripts/policy_step_cost.py --out "
+             f"{path.relative_to(ROOT)}`; load average {rec['load_1min']} at the start; "
+             f"CartPole-v1 p50 {cp['p50']:.1f} us, p99 {cp['p99']:.1f} us). "
+             "`CompiledPolicy` (`agents.compiled_policy`) is the same function in one numba "
+             "call; the largest action difference to the exported policy is listed:", "",
+             "| agent | exported p50 / p99 [us] | compiled p50 / p99 [us] | compiled p50 in "
+             "CartPole steps | largest difference |", "|---|---|---|---|---|"]
+    for agent, r in rec["agents"].items():
+        e, c = r["exported_us"], r["compiled_us"]
+        lines.append(f"| {agent} | {e['p50']:.1f} / {e['p99']:.1f} | {c['p50']:.1f} / "
+                     f"{c['p99']:.1f} | {c['p50'] / cp['p50']:.2f} | "
+                     f"{r['max_action_difference']:.1e} |")
+    return [*lines, ""]
 
 
 def _bar(records: Path, best: dict[str, str]) -> list[str]:
@@ -113,6 +135,10 @@ def _evaluation(name: str, evaluation: Path) -> list[str]:
     if not rows:
         return [f"`{key}` has no rows in `{summary.relative_to(ROOT)}` yet."]
     pairs = {(r["plant"], r["family"]): r for r in _rows(comp) if r["controller"] == key}
+    verdicts: dict[tuple[str, str], list[str]] = {}
+    for (plant, fam), c in pairs.items():
+        if fam != "all":
+            verdicts.setdefault((plant, c["verdict"]), []).append(fam)
     lines = ["Objective (% of the passive strut's cost saved) per plant and family, and the "
              "paired difference to the plant's validation best law (95 % interval, n road "
              "seeds):", "",
@@ -126,6 +152,11 @@ def _evaluation(name: str, evaluation: Path) -> list[str]:
         lines.append(f"| {r['plant']} | {r['family']} | {float(r['objective']):+.1f} "
                      f"[{float(r['objective_lo']):+.1f}, {float(r['objective_hi']):+.1f}] | "
                      f"{diff} |")
+    lines.append("")
+    for plant in sorted({p for p, _ in verdicts}, key=lambda p: p != "paper"):
+        parts = [f"{v} on {', '.join(verdicts[(plant, v)])}"
+                 for v in ("better", "not distinguishable", "worse") if (plant, v) in verdicts]
+        lines.append(f"- {plant}: against the best law, {'; '.join(parts)}.")
     return lines
 
 
@@ -155,6 +186,8 @@ def _ceiling(name: str, path: Path) -> list[str]:
             ratios.append(ratio)
         lines.append(f"| {plant} | {fam} | {vals[0][1]} | "
                      + " | ".join(f"{v:.2f}" for v, _ in vals) + f" | {ratio:.2f} |")
+    lines += ["", f"Over all {vals[0][1]} scenarios the student closes {ratios[0]:.2f} of its "
+              "teacher's headroom (the issue's goal: at least 0.90)."]
     return lines
 
 
@@ -192,7 +225,7 @@ def render(records: Path = RECORDS, evaluation: Path = EVALUATION, name: str = N
         "Every round is scored on the benchmark's validation split: both plants, each strut "
         "and load, the benchmark reward, objective score against the passive strut, as "
         "`hps-gym train` validates. \"Load\" is the 1-minute load average at the end of the "
-        "round, on 2 cores.",
+        "round, on 2 cores (n/a: labels made before the load was recorded with them).",
         "",
         *_round_table(curves),
         "",
@@ -203,9 +236,11 @@ def render(records: Path = RECORDS, evaluation: Path = EVALUATION, name: str = N
         *_bar(records, summary["best"]),
     ]
     if step:
-        lines += [f"Step of the exported policy (`predict` on one observation, numpy, "
-                  f"{step['n']:,} steps): p50 {step['p50']:.1f} us, p99 {step['p99']:.1f} "
-                  f"us, max {step['max']:.1f} us.", ""]
+        lines += [f"Step of the exported policy when it was shipped (`predict` on one "
+                  f"observation, numpy, {step['n']:,} steps of the labels): p50 "
+                  f"{step['p50']:.1f} us, p99 {step['p99']:.1f} us, max {step['max']:.1f} us.",
+                  ""]
+    lines += _step_cost(records.parent / "policy_step.json", name)
     lines += ["## Evaluation (`hps-gym evaluate`)", "", *_evaluation(name, evaluation), "",
               "## Ceiling scenarios (`hps-gym ceiling --add-agents`)", "",
               *_ceiling(name, ceiling or _ceiling_csv()), ""]
