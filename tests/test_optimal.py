@@ -119,7 +119,7 @@ def _mpc_episode(preview: bool, horizon: int = 8):
     from hps_gym.optimal import MPC
 
     env = gym.make("HPSQuarterCar-v0", axle="rear", duration=0.4)
-    mpc = MPC(env, horizon=horizon, preview=preview)
+    mpc = MPC(env, horizon=horizon, preview=preview, solver="ipopt")
     obs, _ = env.reset(seed=0, options={"road": BUMP})
     total, actions = 0.0, []
     for _ in range(40):

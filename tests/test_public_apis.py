@@ -20,6 +20,12 @@ ALLOWED = {
     ("hps_gym/bench/vector.py", "env", "_core"): "hps-gym's own env internals",
     ("hps_gym/bench/kernel_timing.py", "v", "_core"): "hps-gym's own env internals",
     ("hps_gym/bench/single.py", "real", "_row"): "hps-gym's own env internals",
+    ("agents/residual.py", "Call", "_setup_model"):
+        "SB3's hook for algorithm subclasses (sb3-contrib's algorithms extend it the same "
+        "way): ResidualTD3 calls the parent's, then zeroes the actor's last layer",
+    ("agents/residual.py", "Call", "_sample_action"):
+        "SB3's hook for algorithm subclasses: ResidualTD3 calls the parent's with "
+        "learning_starts 0, so exploration is the law plus noise, never uniform corrections",
 }
 
 

@@ -9,10 +9,11 @@ env's own reward over the horizon, with the episode's reward scales.
 
 Two solvers of the same problem:
 
-* ``solver="ipopt"`` (default): IPOPT to convergence at every step (:data:`MPC_IPOPT`),
-  the accurate reference and the solver of the committed ceiling study's MPC rows;
-* ``solver="sqp"``: the fast MPC, a few Gauss-Newton QPs per step warm-started from the
-  last plan (:mod:`hps_gym.optimal.sqp`: compiled linearisation, condensed QP, qrqp).
+* ``solver="sqp"`` (default): the fast MPC, a few Gauss-Newton QPs per step warm-started
+  from the last plan (:mod:`hps_gym.optimal.sqp`: compiled linearisation, condensed QP,
+  qrqp);
+* ``solver="ipopt"``: IPOPT to convergence at every step (:data:`MPC_IPOPT`), the accurate
+  reference and the solver of the committed ceiling study's ``mpc_*`` rows.
 
 What it knows (label it so in any comparison):
 
@@ -56,8 +57,10 @@ class MPC:
         preview: True: the road over the horizon is known; False: flat beyond now.
         smoothing: Widths of the smoothed model.
         ipopt_options: Extra IPOPT options over :data:`MPC_IPOPT` (``solver="ipopt"``).
-        compiled: Evaluate the model as compiled C (:mod:`hps_gym.optimal.codegen`).
-        solver: ``"ipopt"`` (converged NLP per step) or ``"sqp"`` (a few QPs per step).
+        compiled: Evaluate the model as compiled C (:mod:`hps_gym.optimal.codegen`); None:
+            compiled for ``"sqp"``, CasADi's virtual machine for ``"ipopt"``.
+        solver: ``"sqp"`` (a few QPs per step, the default) or ``"ipopt"`` (converged NLP
+            per step, the accurate reference).
         qpsol: The QP solver of ``"sqp"`` (:data:`hps_gym.optimal.sqp.QP_SOLVERS`).
         iterations: QP iterations per step of ``"sqp"`` (1: the real-time iteration).
         regularisation: Levenberg-Marquardt damping of ``"sqp"``'s QP (relative to its
@@ -70,7 +73,7 @@ class MPC:
     def __init__(self, env: Any, horizon: int = 20, preview: bool = True,
                  smoothing: Smoothing | None = None,
                  ipopt_options: dict[str, Any] | None = None, compiled: bool | None = None,
-                 solver: str = "ipopt", qpsol: str = "qrqp", iterations: int = 3,
+                 solver: str = "sqp", qpsol: str = "qrqp", iterations: int = 3,
                  regularisation: float = 0.1) -> None:
         if solver not in SOLVERS:
             raise ValueError(f"solver={solver!r} is not one of {list(SOLVERS)}")
