@@ -49,8 +49,32 @@ def simulate_reference(car, road, duration: float, dt: float = 1e-3, rtol: float
 
     edges = [0.0, *[b for b in road_breakpoints(road, car.contact_length)
                     if 0.0 < b < t_eval[-1]], t_eval[-1]]
-    y0 = np.zeros(4)
-    states = np.empty((n_out, 4))
+    states = solve_piecewise(rhs, edges, np.zeros(4), t_eval, method, rtol, atol)
+    res = {"t": t_eval}
+    cols = np.empty((n_out, physics.N_SIGNALS))
+    physics.outputs_batch(np.repeat(p, n_out, 0), states, t_eval, np.full(n_out, area),
+                          np.repeat(kinds, n_out), np.repeat(rps, n_out, 0), prof, cols)
+    for j, name in enumerate(physics.SIGNALS):
+        res[name] = cols[:, j].copy()
+    return res
+
+
+def solve_piecewise(rhs, edges: list[float], y0: np.ndarray, t_eval: np.ndarray, method: str,
+                    rtol: float, atol: float) -> np.ndarray:
+    """``solve_ivp`` restarted at every road kink: the states (len(t_eval), len(y0)).
+
+    Args:
+        rhs: ``f(t, y) -> dy/dt``.
+        edges: Interval ends, the first 0 and the last ``t_eval[-1]``, the road's kinks
+            between (the integrator never steps across a kink).
+        y0: State at ``edges[0]``.
+        t_eval: Output times (ascending).
+        method, rtol, atol: As for ``solve_ivp``.
+
+    Raises:
+        RuntimeError: ``solve_ivp`` failed on an interval (named).
+    """
+    states = np.empty((len(t_eval), len(y0)))
     for a, b in zip(edges[:-1], edges[1:]):
         last = b == edges[-1]
         mask = (t_eval >= a) & ((t_eval <= b) if last else (t_eval < b))
@@ -60,13 +84,7 @@ def simulate_reference(car, road, duration: float, dt: float = 1e-3, rtol: float
             raise RuntimeError(f"solve_ivp failed on [{a}, {b}]: {sol.message}")
         states[mask] = sol.y.T[: int(mask.sum())]
         y0 = sol.y[:, -1]
-    res = {"t": t_eval}
-    cols = np.empty((n_out, physics.N_SIGNALS))
-    physics.outputs_batch(np.repeat(p, n_out, 0), states, t_eval, np.full(n_out, area),
-                          np.repeat(kinds, n_out), np.repeat(rps, n_out, 0), prof, cols)
-    for j, name in enumerate(physics.SIGNALS):
-        res[name] = cols[:, j].copy()
-    return res
+    return states
 
 
 def road_breakpoints(road, contact_length: float = 0.0) -> list[float]:

@@ -247,20 +247,7 @@ class EnvConfig:
         Raises:
             ConfigError: an unknown key (named, with the valid keys) or a bad value.
         """
-        if config is None:
-            base: dict[str, Any] = {}
-        elif isinstance(config, cls):
-            base = {f.name: getattr(config, f.name) for f in dataclasses.fields(cls) if f.init}
-        elif isinstance(config, Mapping):
-            base = dict(config)
-        else:
-            raise ConfigError(f"config must be an EnvConfig or a mapping; got {config!r}")
-        base.update(kwargs)
-        valid = sorted(f.name for f in dataclasses.fields(cls) if f.init)
-        unknown = sorted(set(base) - set(valid))
-        if unknown:
-            raise ConfigError(f"unknown keyword(s) {unknown} for HPSQuarterCar-v0; valid: {valid}")
-        return cls(**base)
+        return coerce_config(cls, config, kwargs, "an EnvConfig", "HPSQuarterCar-v0")
 
     def replace(self, **changes: Any) -> EnvConfig:
         """A validated copy with some fields changed."""
@@ -368,3 +355,34 @@ def _levels(spec: Any) -> tuple[float, ...]:
         return tuple(float(v) for v in spec)
     raise ConfigError(f"discrete_levels={spec!r} must be an integer >= 2 or a sequence of "
                       "at least two distinct normalised actions in [-1, 1]")
+
+
+def coerce_config(cls: type, config: Any, kwargs: Mapping[str, Any], what: str,
+                  env_id: str) -> Any:
+    """An instance of the config dataclass ``cls`` from an instance, a mapping or None,
+    with keyword overrides (every env's ``coerce``).
+
+    Args:
+        cls: The frozen config dataclass.
+        config: An instance of ``cls``, a mapping of its fields, or None (the defaults).
+        kwargs: Overrides.
+        what: The class named in the error (``"an EnvConfig"``).
+        env_id: The env named in the error.
+
+    Raises:
+        ConfigError: an unknown key (named, with the valid keys) or a bad value.
+    """
+    if config is None:
+        base: dict[str, Any] = {}
+    elif isinstance(config, cls):
+        base = {f.name: getattr(config, f.name) for f in dataclasses.fields(cls) if f.init}
+    elif isinstance(config, Mapping):
+        base = dict(config)
+    else:
+        raise ConfigError(f"config must be {what} or a mapping; got {config!r}")
+    base.update(kwargs)
+    valid = sorted(f.name for f in dataclasses.fields(cls) if f.init)
+    unknown = sorted(set(base) - set(valid))
+    if unknown:
+        raise ConfigError(f"unknown keyword(s) {unknown} for {env_id}; valid: {valid}")
+    return cls(**base)

@@ -10,7 +10,6 @@ the road sampler (:func:`hps_gym.envs.road_dist.road_sampler`) and the valve's
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -20,7 +19,7 @@ import numpy as np
 
 from hps_gym import params as qc
 from hps_gym import physics
-from hps_gym.envs.config import MAX_SUBSTEP, TERMINATIONS, ConfigError
+from hps_gym.envs.config import MAX_SUBSTEP, TERMINATIONS, ConfigError, coerce_config
 from hps_gym.envs.road_dist import RoadSampler, road_sampler
 from hps_gym.half_truck import kernels
 from hps_gym.half_truck import params as hparams
@@ -179,20 +178,7 @@ class HalfTruckConfig:
         Raises:
             ConfigError: an unknown key (named, with the valid keys) or a bad value.
         """
-        if config is None:
-            base: dict[str, Any] = {}
-        elif isinstance(config, cls):
-            base = {f.name: getattr(config, f.name) for f in dataclasses.fields(cls) if f.init}
-        elif isinstance(config, Mapping):
-            base = dict(config)
-        else:
-            raise ConfigError(f"config must be a HalfTruckConfig or a mapping; got {config!r}")
-        base.update(kwargs)
-        valid = sorted(f.name for f in dataclasses.fields(cls) if f.init)
-        unknown = sorted(set(base) - set(valid))
-        if unknown:
-            raise ConfigError(f"unknown keyword(s) {unknown} for HPSHalfTruck-v0; valid: {valid}")
-        return cls(**base)
+        return coerce_config(cls, config, kwargs, "a HalfTruckConfig", "HPSHalfTruck-v0")
 
     def truck(self) -> hparams.HalfTruckParams:
         """The half-truck of this config (:func:`hps_gym.half_truck.params.preset`)."""

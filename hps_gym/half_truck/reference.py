@@ -9,10 +9,9 @@ signals. It exists to verify the fixed-step kernel, not to be fast.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from hps_gym.half_truck import physics as hphys
-from hps_gym.reference import road_breakpoints
+from hps_gym.reference import road_breakpoints, solve_piecewise
 from hps_gym.roads import as_road
 
 
@@ -50,16 +49,7 @@ def simulate_reference(truck, road, duration: float, dt: float = 1e-3, rtol: flo
         b + tau for b in road_breakpoints(road, truck.rear.contact_length)]
     edges = [0.0, *sorted({b for b in kinks if 0.0 < b < t_eval[-1]}), t_eval[-1]]
     y0 = np.zeros(hphys.N_STATE) if state0 is None else np.asarray(state0, float).copy()
-    states = np.empty((n_out, hphys.N_STATE))
-    for a, b in zip(edges[:-1], edges[1:]):
-        last = b == edges[-1]
-        mask = (t_eval >= a) & ((t_eval <= b) if last else (t_eval < b))
-        te = t_eval[mask] if last else np.append(t_eval[mask], b)
-        sol = solve_ivp(rhs, (a, b), y0, method=method, rtol=rtol, atol=atol, t_eval=te)
-        if not sol.success:
-            raise RuntimeError(f"solve_ivp failed on [{a}, {b}]: {sol.message}")
-        states[mask] = sol.y.T[: int(mask.sum())]
-        y0 = sol.y[:, -1]
+    states = solve_piecewise(rhs, edges, y0, t_eval, method, rtol, atol)
     cols = np.empty((n_out, hphys.N_SIGNALS))
     hphys.outputs_batch(np.tile(pv, (n_out, 1)), np.repeat(hp, n_out, 0), states, t_eval,
                         np.repeat(areas[None], n_out, 0), np.tile(kinds, n_out),
