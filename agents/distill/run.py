@@ -28,6 +28,7 @@ import csv
 import io
 import os
 import shlex
+import shutil
 import sys
 import time
 from collections.abc import Sequence
@@ -153,7 +154,9 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
 
     out.mkdir(parents=True, exist_ok=True)
     _write_yaml(out / "config.yml", cfg.to_dict())
-    (out / "command.txt").write_text("hps-gym distill " + shlex.join(argv) + "\n")
+    from hps_gym.files import write_atomic
+
+    write_atomic(out / "command.txt", "hps-gym distill " + shlex.join(argv) + "\n")
     _write_yaml(out / "versions.yml", _versions())
     elapsed = 0.0  # labelling (as recorded with the labels), fits and validations [s]
     xs, ys, eps, rows = [], [], [], []
@@ -204,8 +207,6 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
         _note(f"round {r}: {len(y):,} labels, fit mse {rec['train_mse']:.4f} / held-out "
               f"{rec['heldout_mse']:.4f}; validation objective {scores['val_objective']:+.2f} %")
     best = max(rows, key=lambda row: row["val_objective"])
-    import shutil
-
     if (out / "best").exists():
         shutil.rmtree(out / "best")
     shutil.copytree(out / f"round_{best['round']}", out / "best")
