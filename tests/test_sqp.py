@@ -49,7 +49,40 @@ def test_the_fast_mpc_returns_within_2_percent_of_ipopt(road):
     assert abs(j_sqp - j_ipopt) <= 0.02 * abs(j_ipopt), (j_sqp, j_ipopt)
     steps = round(DURATION / 0.01)
     assert len(sqp.solve_times) == len(sqp.step_times) == steps
-    assert set(sqp.statuses) == {"QP_Succeeded"}
+    assert set(sqp.statuses) == {"Finite"}
+
+
+@needs_casadi
+def test_the_fused_step_is_the_stepwise_step():
+    """One graph, two ways to call it: the whole step in one call, or each iteration's QP
+    data in one call and the QP solved from Python (which reads the solver's status)."""
+    fused, j_fused = _episode(ROADS["bump"], solver="sqp")
+    stepwise, j_stepwise = _episode(ROADS["bump"], solver="sqp", fused=False)
+    assert fused.problem.fused and not stepwise.problem.fused
+    assert set(stepwise.statuses) == {"QP_Succeeded"}
+    np.testing.assert_allclose(fused._plan[1], stepwise._plan[1], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(fused._plan[0], stepwise._plan[0], rtol=1e-9, atol=1e-9)
+    assert j_fused == pytest.approx(j_stepwise, rel=1e-12)
+
+
+@needs_casadi
+def test_a_failed_fused_step_returns_the_plan_it_was_given():
+    """A plan so far off that the linearisation overflows: the step reports the failure
+    and hands back its input plan (the MPC then plays it, shifted)."""
+    mpc, _ = _episode(ROADS["bump"], solver="sqp")
+    prob = mpc.problem
+    sc = mpc.scenario
+    windows = mpc._windows(0)
+    road = np.concatenate(list(windows), axis=1)
+    states, actions = mpc._plan
+    x0 = states[0]
+    inv = np.array([sc.inv_a_ref, sc.inv_f_ref])
+    bad = np.full_like(actions, 0.3)
+    huge = states * 1e8
+    step = prob.step(x0, 0.0, road, inv, huge, bad)
+    assert not step.qp_success
+    np.testing.assert_array_equal(step.actions, bad)
+    assert np.array_equal(step.states[1:], huge[1:]) and np.array_equal(step.states[0], x0)
 
 
 @needs_casadi
@@ -70,6 +103,9 @@ def test_the_fast_mpc_rejects_bad_arguments():
         GaussNewtonSQP(model, 2, compiled=False, qpsol="nope")
     with pytest.raises(ValueError, match="iterations=0"):
         GaussNewtonSQP(model, 2, compiled=False, iterations=0)
+    with pytest.raises(ValueError, match="qpsol='osqp' cannot run in the fused step"):
+        GaussNewtonSQP(model, 2, compiled=False, qpsol="osqp")
+    assert not GaussNewtonSQP(model, 2, compiled=False, qpsol="osqp", fused=False).fused
 
 
 @needs_casadi

@@ -65,6 +65,9 @@ class MPC:
         iterations: QP iterations per step of ``"sqp"`` (1: the real-time iteration).
         regularisation: Levenberg-Marquardt damping of ``"sqp"``'s QP (relative to its
             Hessian's largest diagonal entry).
+        fused: ``"sqp"``'s whole control step in one compiled call (the default); False:
+            one call per iteration and the QP from Python, which records the QP solver's
+            status in :attr:`statuses` (the fused step records whether its plan is finite).
     """
 
     key = "mpc"
@@ -74,7 +77,7 @@ class MPC:
                  smoothing: Smoothing | None = None,
                  ipopt_options: dict[str, Any] | None = None, compiled: bool | None = None,
                  solver: str = "sqp", qpsol: str = "qrqp", iterations: int = 3,
-                 regularisation: float = 0.1) -> None:
+                 regularisation: float = 0.1, fused: bool = True) -> None:
         if solver not in SOLVERS:
             raise ValueError(f"solver={solver!r} is not one of {list(SOLVERS)}")
         if int(horizon) != horizon or horizon < 1:
@@ -96,6 +99,7 @@ class MPC:
         self.compiled = (solver == "sqp") if compiled is None else bool(compiled)
         self.qpsol, self.sqp_iterations = qpsol, int(iterations)
         self.regularisation = float(regularisation)
+        self.fused = bool(fused)
         self.problem: ShootingProblem | GaussNewtonSQP | None = None
         self.solve_times: list[float] = []
         self.step_times: list[float] = []
@@ -115,7 +119,8 @@ class MPC:
             if self.solver == "sqp":
                 prob = GaussNewtonSQP(model, self.horizon, compiled=self.compiled,
                                       qpsol=self.qpsol, iterations=self.sqp_iterations,
-                                      regularisation=self.regularisation)
+                                      regularisation=self.regularisation,
+                                      fused=self.fused)
             else:
                 prob = ShootingProblem(model, self.horizon, rollout_scale(sc), self.options,
                                        compiled=self.compiled)
@@ -183,8 +188,9 @@ class MPC:
         if isinstance(prob, GaussNewtonSQP):
             road = np.concatenate(list(windows), axis=1)
             step = prob.step(x0, a_prev, road, inv, states, actions)
-            plan, iters, status = (step.states, step.actions), prob.iterations, \
-                ("QP_Succeeded" if step.qp_success else "QP_Failed")
+            plan, iters = (step.states, step.actions), prob.iterations
+            status = (("Finite" if step.qp_success else "Not_Finite") if prob.fused
+                      else ("QP_Succeeded" if step.qp_success else "QP_Failed"))
             finite = step.qp_success and bool(np.all(np.isfinite(step.actions))
                                               and np.all(np.isfinite(step.states)))
         else:

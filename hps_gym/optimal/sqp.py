@@ -8,10 +8,9 @@ by one step; one iteration is the real-time iteration of Diehl et al. ("Real-tim
 optimization and nonlinear model predictive control of processes governed by
 differential-algebraic equations", 2002). Each iteration:
 
-1. **Linearises** every step of the plan in one call of the compiled step
-   (:meth:`StepModel.residual_function` mapped over the horizon, C from
-   :func:`hps_gym.optimal.codegen.compiled_function`): next state, residuals and their
-   Jacobians.
+1. **Linearises** every step of the plan (:meth:`StepModel.residual_function`, its
+   common subexpressions eliminated, mapped over the horizon): next state, residuals and
+   their Jacobians.
 2. **Condenses** the shooting gaps and state deviations into the actions alone
    (``dx = G du + g``), so the QP has one variable per control step.
 3. **Solves** the box-constrained least-squares QP with CasADi's ``conic`` (qrqp by
@@ -22,6 +21,14 @@ differential-algebraic equations", 2002). Each iteration:
    the stops' kinks).
 4. **Updates** the plan by the QP step (states through the linearisation) and keeps it
    as the next step's warm start.
+
+All of it is one CasADi expression graph. By default (``fused=True``) the whole control
+step, every iteration with its QP, is one CasADi function, generated as C and compiled
+(:func:`hps_gym.optimal.codegen.compiled_function`), so a step is one call from Python.
+With ``fused=False`` each iteration's QP data (steps 1-2) is one compiled call and the QP
+is solved from Python, which reads the QP solver's status and accepts every plugin of
+:data:`QP_SOLVERS` (the fused step needs one whose C can be generated: qrqp). Both paths
+evaluate the same graph (``tests/test_sqp.py`` checks they agree to 1e-9).
 
 The defaults (3 iterations, regularisation 0.1) were chosen on two 1 s training-type
 episodes against IPOPT (``docs/optimal-control.md``, "Fast MPC"); one iteration is
@@ -41,6 +48,9 @@ from hps_gym.optimal.model import StepModel
 QP_SOLVERS = ("qrqp", "osqp", "daqp", "hpipm", "proxqp")
 """CasADi ``conic`` plugins the SQP accepts (those of the casadi wheel that solve a dense
 box QP)."""
+
+FUSED_QP_SOLVERS = ("qrqp",)
+"""The plugins whose C CasADi generates, so the fused step can embed them."""
 
 _QUIET: dict[str, dict[str, Any]] = {
     "qrqp": {"print_iter": False, "print_header": False, "print_info": False},
@@ -74,38 +84,104 @@ class GaussNewtonSQP:
     Args:
         model: The smoothed step.
         n: Control steps of the horizon.
-        compiled: Evaluate the linearisation as compiled C (cached on disk; CasADi's
-            virtual machine when False or without a C compiler).
+        compiled: Evaluate the step as compiled C (cached on disk; CasADi's virtual
+            machine when False or without a C compiler).
         qpsol: CasADi ``conic`` plugin of the QP (one of :data:`QP_SOLVERS`).
         iterations: SQP iterations per control step (1: the real-time iteration).
         regularisation: Levenberg-Marquardt damping added to the QP Hessian's diagonal,
             relative to its largest diagonal entry (also keeps the QP strictly convex
             where an action does not move the residuals).
+        fused: The whole control step (every iteration and its QP) in one function call;
+            False: one call per iteration for the QP data and the QP solved from Python
+            (reads the QP's status; any plugin of :data:`QP_SOLVERS`).
     """
 
     def __init__(self, model: StepModel, n: int, compiled: bool = True, qpsol: str = "qrqp",
-                 iterations: int = 3, regularisation: float = 0.1) -> None:
+                 iterations: int = 3, regularisation: float = 0.1, fused: bool = True) -> None:
         if qpsol not in QP_SOLVERS:
             raise ValueError(f"qpsol={qpsol!r} is not one of {list(QP_SOLVERS)}")
         if int(iterations) != iterations or iterations < 1:
             raise ValueError(f"iterations={iterations!r} must be a positive integer")
+        if fused and qpsol not in FUSED_QP_SOLVERS:
+            raise ValueError(f"qpsol={qpsol!r} cannot run in the fused step (its C is not "
+                             f"generated); use one of {list(FUSED_QP_SOLVERS)} or "
+                             "fused=False")
         ca = model.ca
         self.model, self.n, self.nx = model, int(n), model.nx
         self.iterations = int(iterations)
         self.regularisation = float(regularisation)
-        lin = model.residual_function()
-        fmap = lin.map(f"hps_step_lin_n{self.n}", "serial", self.n, [3, 4], [])
+        self.fused = bool(fused)
+        self.n_res = model.nsub + 2
+        self.qp = ca.conic(f"hps_sqp_qp_n{self.n}", qpsol, {"h": ca.DM.ones(n, n).sparsity()},
+                           dict(_QUIET.get(qpsol, {}), error_on_fail=self.fused))
+        self._lin = _linearisation_map(model, self.n)
+        function = self._fused_function() if self.fused else self._qp_data_function()
         if compiled:
             from hps_gym.optimal.codegen import compiled_function
 
-            fmap = compiled_function(ca, fmap)
-        self.linearise = fmap
-        """``(X (nx, n), U (1, n), road (nr, 2 n), inv, theta) -> (X_next, R, A, B, Cx,
-        Cu)``: every step of a plan linearised in one call."""
-        self.n_res = model.nsub + 2
-        hs = ca.DM.ones(self.n, self.n).sparsity()
-        self.qp = ca.conic("hps_sqp_qp", qpsol, {"h": hs},
-                           dict(_QUIET.get(qpsol, {}), error_on_fail=False))
+            function = compiled_function(ca, function)
+        self.function = function
+        """The compiled step: ``fused``: ``(x0, X, U, a_prev, road, inv, theta) -> (U_next,
+        X_next, value)``; else ``(X, U, a_prev, road, inv, theta) -> (H, g, M, c, G,
+        g_x)`` (:meth:`_qp_data`)."""
+
+    # -- the graph -----------------------------------------------------------------
+
+    def _symbols(self) -> tuple[Any, ...]:
+        ca, m, n = self.model.ca, self.model, self.n
+        return (ca.MX.sym("X", self.nx, n + 1), ca.MX.sym("U", n), ca.MX.sym("a_prev"),
+                ca.MX.sym("road", 2 * m.nsub + 1, 2 * n), ca.MX.sym("inv", 2),
+                ca.MX.sym("theta", m.n_theta))
+
+    def _qp_data(self, xs: Any, us: Any, a_prev: Any, road: Any, inv: Any, th: Any
+                 ) -> tuple[Any, ...]:
+        """One iteration's QP in the action step du (symbolic): minimise
+        ``|M du + c|^2`` within the valve's range, and the states' step ``G du + g_x``.
+
+        Returns:
+            (H (n, n) the damped Gauss-Newton Hessian M^T M, g (n,) = M^T c, M, c,
+            G (n nx, n), g_x (n nx,)).
+        """
+        ca, n, nx = self.model.ca, self.n, self.nx
+        x_next, res, a_mat, b_mat, cx, cu = self._lin(xs[:, :n], us.T, road, inv, th)
+        m_rows, c_rows, g_mat, g_vec = _condense(ca, n, nx, self.n_res, x_next - xs[:, 1:],
+                                                 res, a_mat, b_mat, cx, cu)
+        # chatter: sqrt(w) (a_k - a_{k-1}) / 2, linear in the actions
+        w = ca.sqrt(self.model.chatter_weight(th)) * 0.5
+        d = np.eye(n) - np.eye(n, k=-1)
+        m_all = ca.vertcat(m_rows, w * d)
+        c_all = ca.vertcat(c_rows, w * (us - ca.vertcat(a_prev, us[:-1])))
+        h = ca.mtimes(m_all.T, m_all)
+        h = h + self.regularisation * ca.fmax(ca.mmax(ca.diag(h)), 1e-300) * ca.DM.eye(n)
+        return h, ca.mtimes(m_all.T, c_all), m_all, c_all, g_mat, g_vec
+
+    def _qp_data_function(self) -> Any:
+        ca = self.model.ca
+        xs, us, a_prev, road, inv, th = self._symbols()
+        return ca.Function(f"hps_sqp_qp_data_n{self.n}", [xs, us, a_prev, road, inv, th],
+                           list(self._qp_data(xs, us, a_prev, road, inv, th)),
+                           ["X", "U", "a_prev", "road", "inv", "theta"],
+                           ["H", "g", "M", "c", "G", "g_x"])
+
+    def _fused_function(self) -> Any:
+        ca, n, nx = self.model.ca, self.n, self.nx
+        x0 = ca.MX.sym("x0", nx)
+        xs_in, us_in, a_prev, road, inv, th = self._symbols()
+        xs = ca.horzcat(x0, xs_in[:, 1:])
+        us = ca.fmin(ca.fmax(us_in, -1.0), 1.0)
+        value = ca.MX(0.0)
+        for _ in range(self.iterations):
+            h, g, m_all, c_all, g_mat, g_vec = self._qp_data(xs, us, a_prev, road, inv, th)
+            du = self.qp(h=h, g=g, lbx=-1.0 - us, ubx=1.0 - us)["x"]
+            value = -ca.sumsqr(ca.mtimes(m_all, du) + c_all)
+            us = ca.fmin(ca.fmax(us + du, -1.0), 1.0)
+            xs = xs + ca.horzcat(ca.MX(nx, 1), ca.reshape(ca.mtimes(g_mat, du) + g_vec, nx, n))
+        return ca.Function(f"hps_sqp_step_n{n}_it{self.iterations}",
+                           [x0, xs_in, us_in, a_prev, road, inv, th], [us, xs, value],
+                           ["x0", "X", "U", "a_prev", "road", "inv", "theta"],
+                           ["U_next", "X_next", "value"])
+
+    # -- a control step ------------------------------------------------------------
 
     def step(self, x0: np.ndarray, a_prev: float, road: np.ndarray, inv: np.ndarray,
              states: np.ndarray, actions: np.ndarray) -> SQPStep:
@@ -119,76 +195,92 @@ class GaussNewtonSQP:
             inv: (2,) the reward scales 1 / a_ref, 1 / F_ref.
             states: The plan's states; states[0] is replaced by x0.
             actions: The plan's actions.
+
+        Returns:
+            The improved plan. When a QP of the fused step fails (its solver raises, e.g.
+            at its iteration limit where a linearisation is far off) or the plan is not
+            finite, the step returns the plan it was given with ``qp_success`` False.
         """
         t0 = time.perf_counter()
         xs = np.array(states, dtype=float, copy=True)
         xs[0] = x0
         us = np.clip(np.asarray(actions, dtype=float), -1.0, 1.0)
+        theta = self.model.theta
+        if self.fused:
+            try:
+                out = self.function(x0, xs.T, us, a_prev, road, inv, theta)
+            except RuntimeError:  # a QP failed inside the step
+                return SQPStep(actions=us, states=xs, model_return=float("nan"),
+                               qp_success=False, wall_time=time.perf_counter() - t0)
+            us_new = np.asarray(out[0]).ravel()
+            xs_new = np.asarray(out[1]).T
+            if not (np.all(np.isfinite(us_new)) and np.all(np.isfinite(xs_new))):
+                return SQPStep(actions=us, states=xs, model_return=float("nan"),
+                               qp_success=False, wall_time=time.perf_counter() - t0)
+            return SQPStep(actions=us_new, states=xs_new, model_return=float(out[2]),
+                           qp_success=True, wall_time=time.perf_counter() - t0)
         ok, value = True, float("nan")
         for _ in range(self.iterations):
-            step = self._qp_step(xs, us, a_prev, road, inv)
-            if step is None:  # a linearisation that is not finite: stop at the last plan
+            data = [np.asarray(o) for o in self.function(xs.T, us, a_prev, road, inv, theta)]
+            h, g, m_all, c_all, g_mat, g_vec = data
+            if not all(np.all(np.isfinite(o)) for o in data):
+                ok = False  # a linearisation that is not finite: stop at the last plan
+                break
+            sol = self.qp(h=h, g=g, lbx=-1.0 - us, ubx=1.0 - us)
+            du = np.asarray(sol["x"]).ravel()
+            if not np.all(np.isfinite(du)):
                 ok = False
                 break
-            du, dx, value, ok = step
+            ok = bool(self.qp.stats().get("success", False))
+            value = -float(np.sum((m_all @ du + c_all.ravel()) ** 2))
             us = np.clip(us + du, -1.0, 1.0)
-            xs = xs + dx
+            xs = xs + np.vstack([np.zeros(self.nx),
+                                 (g_mat @ du + g_vec.ravel()).reshape(self.n, self.nx)])
         return SQPStep(actions=us, states=xs, model_return=value, qp_success=ok,
                        wall_time=time.perf_counter() - t0)
 
-    def _qp_step(self, xs: np.ndarray, us: np.ndarray, a_prev: float, road: np.ndarray,
-                 inv: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, bool] | None:
-        n, nx, nr = self.n, self.nx, self.n_res
-        out = self.linearise(xs[:n].T, us[None, :], road, inv, self.model.theta)
-        x_next, res, a_mat, b_mat, cx, cu = (np.asarray(o) for o in out)
-        gaps = x_next.T - xs[1:]  # (n, nx): defects of the shooting nodes
-        m_rows, c_rows, g_mat, g_vec = _condense(
-            n, nx, nr, gaps, res, a_mat, b_mat, cx, cu)
-        # chatter: sqrt(w) (a_k - a_{k-1}) / 2, linear in the actions
-        w = np.sqrt(self.model.weights["chatter"]) * 0.5
-        d = np.eye(n) - np.eye(n, k=-1)
-        prev = np.concatenate([[a_prev], us[:-1]])
-        m_all = np.vstack([m_rows, w * d])
-        c_all = np.concatenate([c_rows, w * (us - prev)])
-        h = m_all.T @ m_all
-        if not (np.all(np.isfinite(h)) and np.all(np.isfinite(c_all))
-                and np.all(np.isfinite(g_mat)) and np.all(np.isfinite(g_vec))):
-            return None
-        h[np.diag_indices(n)] += self.regularisation * max(float(np.max(np.diag(h))), 1e-300)
-        sol = self.qp(h=h, g=m_all.T @ c_all, lbx=-1.0 - us, ubx=1.0 - us)
-        du = np.asarray(sol["x"]).ravel()
-        if not np.all(np.isfinite(du)):
-            return None
-        dx = np.vstack([np.zeros(nx), (g_mat @ du + g_vec).reshape(n, nx)])
-        value = -float(np.sum((m_all @ du + c_all) ** 2))
-        return du, dx, value, bool(self.qp.stats().get("success", False))
+
+def _linearisation_map(model: StepModel, n: int) -> Any:
+    """:meth:`StepModel.residual_function` with its common subexpressions eliminated
+    (half the instructions), mapped over ``n`` steps (the reward scales and the numbers
+    shared)."""
+    ca = model.ca
+    lin = model.residual_function()
+    sym = [ca.SX.sym(lin.name_in(i), lin.sparsity_in(i)) for i in range(lin.n_in())]
+    cse = ca.Function(f"{lin.name()}_cse", sym, lin(*sym), lin.name_in(), lin.name_out(),
+                      {"cse": True})
+    return cse.map(f"hps_step_lin_n{n}", "serial", n, [3, 4], [])
 
 
-def _condense(n: int, nx: int, nr: int, gaps: np.ndarray, res: np.ndarray, a_mat: np.ndarray,
-              b_mat: np.ndarray, cx: np.ndarray, cu: np.ndarray
-              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Eliminate the state deviations: ``dx_k = G_k du + g_k`` (dx_0 = 0), and the
-    residual rows ``M du + c``.
+def _condense(ca: Any, n: int, nx: int, nr: int, gaps: Any, res: Any, a_mat: Any,
+              b_mat: Any, cx: Any, cu: Any) -> tuple[Any, Any, Any, Any]:
+    """Eliminate the state deviations (symbolic): ``dx_k = G_k du + g_k`` (dx_0 = 0), and
+    the residual rows ``M du + c``.
+
+    Args:
+        gaps: (nx, n) the shooting defects (next state of step k minus node k + 1).
+        res, a_mat, b_mat, cx, cu: The mapped linearisation's outputs, side by side per
+            step (columns).
 
     Returns:
         (M (n nr, n), c (n nr,), G of dx_1..dx_n (n nx, n), g (n nx,)).
     """
-    g_rows = np.zeros((n * nx, n))
-    g_off = np.zeros(n * nx)
-    m_rows = np.zeros((n * nr, n))
-    c_rows = np.zeros(n * nr)
-    gk = np.zeros((nx, n))
-    ok = np.zeros(nx)
+    gk, ok = ca.MX(nx, n), ca.MX(nx, 1)
+    m_rows, c_rows, g_rows, g_off = [], [], [], []
     for k in range(n):
         ak = a_mat[:, k * nx:(k + 1) * nx]
         cxk = cx[:, k * nx:(k + 1) * nx]
-        rows = slice(k * nr, (k + 1) * nr)
-        m_rows[rows] = cxk @ gk
-        m_rows[rows, k] += cu[:, k]
-        c_rows[rows] = res[:, k] + cxk @ ok
-        gk = ak @ gk
-        gk[:, k] += b_mat[:, k]
-        ok = ak @ ok + gaps[k]
-        g_rows[k * nx:(k + 1) * nx] = gk
-        g_off[k * nx:(k + 1) * nx] = ok
-    return m_rows, c_rows, g_rows, g_off
+        m_rows.append(ca.mtimes(cxk, gk) + _column(ca, cu[:, k], k, nr, n))
+        c_rows.append(res[:, k] + ca.mtimes(cxk, ok))
+        gk = ca.mtimes(ak, gk) + _column(ca, b_mat[:, k], k, nx, n)
+        ok = ca.mtimes(ak, ok) + gaps[:, k]
+        g_rows.append(gk)
+        g_off.append(ok)
+    return ca.vertcat(*m_rows), ca.vertcat(*c_rows), ca.vertcat(*g_rows), ca.vertcat(*g_off)
+
+
+def _column(ca: Any, column: Any, k: int, rows: int, n: int) -> Any:
+    """A (rows, n) matrix that is ``column`` in column k and zero elsewhere."""
+    out = ca.MX(rows, n)
+    out[:, k] = column
+    return out
