@@ -77,10 +77,12 @@ def _dist(spec: Any) -> str:
     return str(spec)
 
 
-def _trained_on(env_kwargs: Mapping[str, Any], config: Mapping[str, Any]
-                ) -> tuple[str, bool, tuple[str, ...]]:
+def _trained_on(env_kwargs: Mapping[str, Any], config: Mapping[str, Any],
+                record: Mapping[str, Any] | None = None) -> tuple[str, bool, tuple[str, ...]]:
     from .config import RANDOMIZE_DEFAULTS
 
+    if record:  # written by an exporter that is not the trainer (e.g. the distiller)
+        return str(record["text"]), bool(record["payloads"]), tuple(record["plants"])
     rnd = config.get("randomize") or {}
     if rnd:
         r = {**RANDOMIZE_DEFAULTS, **rnd}
@@ -122,6 +124,6 @@ def describe(env_kwargs: Mapping[str, Any], meta: Mapping[str, Any],
              frame_stack: int = 1) -> Description:
     """The :class:`Description` of an exported agent (its ``agent.yml``)."""
     config = meta.get("config") or {}
-    trained_on, payloads, plants = _trained_on(env_kwargs, config)
+    trained_on, payloads, plants = _trained_on(env_kwargs, config, meta.get("trained_on"))
     return Description(observation_text(env_kwargs, frame_stack), trained_on,
                        _reward(meta.get("trained_reward"), env_kwargs), payloads, plants)

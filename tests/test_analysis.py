@@ -90,6 +90,26 @@ def test_no_training_road_equals_another_split_in_every_defining_field(other):
         assert suite.road_shape(x.road) not in shapes, (x.road_name, x.road, other)
 
 
+def test_stratified_training_sines_cover_every_frequency_stratum_and_no_other_split():
+    from hps_gym.envs.road_dist import DEFAULT_ROADS
+
+    grid = next(r for r in DEFAULT_ROADS["roads"] if r["type"] == "sine")
+    sines = suite.stratified_sine_scenarios(6, seed=7)
+    assert len(sines) == 6 * len(suite.AXLE_LOADS)
+    strata = np.array_split(np.asarray(grid["frequency"]), 6)
+    held = suite.held_out_shapes()
+    for axle, load in suite.AXLE_LOADS:
+        freqs = [x.road["frequency"] for x in sines if (x.axle, x.load) == (axle, load)]
+        assert [any(np.isclose(f, s).any() for f in freqs) for s in strata] == [True] * 6
+        assert all(np.isclose(f, s).any() for f, s in zip(freqs, strata))
+    assert all(x.road["amplitude"] in grid["amplitude"] for x in sines)
+    assert all(suite.road_shape(x.road) not in held for x in sines)
+    assert suite.stratified_sine_scenarios(6, seed=7) == sines
+    assert suite.stratified_sine_scenarios(0) == []
+    with pytest.raises(ValueError, match="n_sine=-1"):
+        suite.stratified_sine_scenarios(-1)
+
+
 def test_validation_evaluation_and_heldout_roads_are_disjoint_in_shape():
     shapes = {name: {suite.road_shape(x.road) for x in SPLITS[name]()}
               for name in ("val", "eval", "held")}

@@ -43,6 +43,7 @@ def test_shipped_recipe_loads():
     ({"plants": ["moon"]}, ["moon", "paper"]),
     ({"teacher": {"solver": "osqp"}}, ["osqp", "sqp"]),
     ({"payload_fraction": 2.0}, ["payload_fraction"]),
+    ({"n_sine": -2}, ["n_sine=-2"]),
 ])
 def test_recipe_errors_name_the_key(entry, words):
     from agents.config import ConfigError
@@ -66,6 +67,11 @@ def test_round_tasks_follow_the_recipe():
     assert again == tasks  # the recipe and its seeds fix the episodes
     assert round_tasks(cfg, 0, None)[0].road != tasks[0].road or \
         round_tasks(cfg, 0, None)[0].mix_seed != tasks[0].mix_seed
+    sines = round_tasks(_recipe(plants=["paper"], n_iso=1, n_sine=3), 1, None)
+    assert len(sines) == 4 * (2 + 3)
+    extra = [t.road for t in sines[4 * 2:]]
+    assert {r["type"] for r in extra} == {"sine"}
+    assert min(r["frequency"] for r in extra) < 2.0 < max(r["frequency"] for r in extra)
 
 
 def test_fit_learns_and_exports_the_same_function(tmp_path):

@@ -27,3 +27,18 @@ def test_shipped_agent_is_the_recorded_pick():
     config = yaml.safe_load((RECORDS / "config.yml").read_text())
     assert policy.frame_stack == config["frame_stack"]
     assert policy.env_kwargs == config["env_kwargs"]
+
+
+def test_shipped_agent_describes_what_it_was_trained_on():
+    """The evaluation's `knows` column and its held-out caveat read this description."""
+    from agents import load_pretrained
+    from agents.describe import describe
+    from agents.distill.config import load_recipe
+    from agents.distill.report import NAME
+    from agents.distill.run import trained_on
+
+    policy = load_pretrained(NAME)
+    d = describe(policy.env_kwargs, policy.meta, policy.frame_stack)
+    assert d.plants == ("paper", "field") and d.trained_payloads
+    assert "history of 4 steps" in d.observes and "paper and field" in d.trained_on
+    assert policy.meta["trained_on"] == trained_on(load_recipe("distill/mpc_preview"))

@@ -76,6 +76,9 @@ class DistillConfig:
         beta: Per round, the probability that a step plays the teacher's action.
         n_default: Default-distribution roads per plant, strut and load, per round.
         n_iso: ISO 8608 roads per plant, strut and load, per round.
+        n_sine: Extra sine roads per plant, strut and load, per round, one in each of
+            ``n_sine`` frequency strata of the training grid
+            (:func:`hps_gym.analysis.suite.stratified_sine_scenarios`; 0: none).
         road_seed: Seed of round 0's training road draw; round r uses ``road_seed + r``.
         payload_fraction: Share of the episodes whose payload is drawn uniform in [0, 1]
             instead of the scenario's full or empty truck.
@@ -95,6 +98,7 @@ class DistillConfig:
     beta: tuple[float, ...] = (1.0, 0.5, 0.25, 0.0)
     n_default: int = 3
     n_iso: int = 2
+    n_sine: int = 0
     road_seed: int = 20240
     payload_fraction: float = 0.33
     duration: float = 10.0
@@ -137,8 +141,10 @@ def _check(c: DistillConfig) -> None:
         raise ConfigError(f"plants: unknown plant(s) {unknown}; available {list(params.PLANTS)}")
     if not 0.0 <= c.payload_fraction <= 1.0:
         raise ConfigError(f"payload_fraction={c.payload_fraction!r} must lie in [0, 1]")
-    if c.n_default < 0 or c.n_iso < 0 or c.n_default + c.n_iso == 0:
-        raise ConfigError("n_default and n_iso must be >= 0, and not both 0")
+    if c.n_default < 0 or c.n_iso < 0 or c.n_sine < 0 or \
+            c.n_default + c.n_iso + c.n_sine == 0:
+        raise ConfigError(f"n_default={c.n_default!r}, n_iso={c.n_iso!r} and "
+                          f"n_sine={c.n_sine!r} must be >= 0, and not all 0")
     if not c.net_arch or any(int(w) < 1 for w in c.net_arch):
         raise ConfigError(f"net_arch={list(c.net_arch)} must be positive layer widths")
     if c.duration <= 0.0:

@@ -54,15 +54,20 @@ def _note(msg: str) -> None:
 
 def round_tasks(cfg: DistillConfig, r: int, student: str | None) -> list[EpisodeTask]:
     """The episodes of round ``r``: the training road set drawn with ``road_seed + r`` on
-    every plant, a share ``payload_fraction`` of them with a payload drawn uniform in
-    [0, 1], the mixing probability ``beta[r]``."""
-    from hps_gym.analysis.suite import training_scenarios
+    every plant (and ``n_sine`` stratified sines per strut and load), a share
+    ``payload_fraction`` of them with a payload drawn uniform in [0, 1], the mixing
+    probability ``beta[r]``."""
+    from hps_gym.analysis.suite import stratified_sine_scenarios, training_scenarios
 
     rng = np.random.default_rng((cfg.seed, r))
     tasks = []
     for plant in cfg.plants:
-        for s in training_scenarios(cfg.n_default, cfg.n_iso, seed=cfg.road_seed + r,
-                                    duration=cfg.duration):
+        roads = training_scenarios(cfg.n_default, cfg.n_iso, seed=cfg.road_seed + r,
+                                   duration=cfg.duration)
+        if cfg.n_sine:
+            roads += stratified_sine_scenarios(cfg.n_sine, seed=cfg.road_seed + r,
+                                               duration=cfg.duration)
+        for s in roads:
             load = s.load
             if rng.random() < cfg.payload_fraction:
                 load = round(float(rng.uniform(0.0, 1.0)), 3)
@@ -100,6 +105,17 @@ def _save_labels(path: Path, episodes: list[dict[str, Any]], wall_s: float) -> N
               "load_1min": np.array(os.getloadavg()[0])}
     with atomic_write(path) as fh:
         np.savez(fh, **arrays)
+
+
+def trained_on(cfg: DistillConfig) -> dict[str, Any]:
+    """What a recipe's student was trained on, as :func:`agents.describe.describe` reads
+    it from an exported agent's ``trained_on``: text, randomised payloads, plants."""
+    payload = (f", {cfg.payload_fraction:.0%} of the episodes with a payload uniform in "
+               "[0, 1]") if cfg.payload_fraction else ""
+    sines = f" and {cfg.n_sine} stratified sines" if cfg.n_sine else ""
+    return {"text": f"the {' and '.join(cfg.plants)} plants (front, rear; full, empty"
+                    f"{payload}), the training roads{sines}, by DAgger from the MPC",
+            "payloads": cfg.payload_fraction > 0, "plants": list(cfg.plants)}
 
 
 def _export(student: Student, folder: Path, cfg: DistillConfig, meta: dict[str, Any]) -> Path:
@@ -186,7 +202,8 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
         student, rec = fit_student(x, y, e, cfg.net_arch, cfg.fit, cfg.seed + r, student)
         meta = {"name": "distilled", "algo": "dagger", "seed": cfg.seed, "round": r,
                 "command": "hps-gym distill " + shlex.join(argv),
-                "teacher": asdict(cfg.teacher), "labels": int(len(y))}
+                "teacher": asdict(cfg.teacher), "labels": int(len(y)),
+                "trained_on": trained_on(cfg)}
         folder = _export(student, out / f"round_{r}", cfg, meta)
         scores, passive = validate(folder, cfg, passive)
         elapsed += label_wall + time.perf_counter() - t_fit

@@ -316,6 +316,41 @@ def training_scenarios(n_default: int = 8, n_iso: int = 6, seed: int = TRAINING_
     return out
 
 
+def stratified_sine_scenarios(n_sine: int, seed: int = TRAINING_SEED, duration: float = 10.0
+                              ) -> list[Scenario]:
+    """Training sine roads stratified over the default distribution's frequency grid.
+
+    The default distribution draws sine and bump roads half and half, so a few training
+    roads leave whole frequency bands (the body resonance near 1 Hz among them) without a
+    sine. Here, for each strut and load of :data:`AXLE_LOADS`, the grid's frequencies
+    (``DEFAULT_ROADS``: 0.5 ... 5 Hz in 0.25 Hz steps) are split into ``n_sine``
+    contiguous strata of equal count and one sine is drawn in each (frequency and
+    amplitude uniform on the grid, phase 0), skipping every road with the shape of a
+    validation, evaluation or held-out road (:func:`held_out_shapes`). Drawn from
+    ``numpy.random.default_rng(seed)``; metrics on t >= 3 s.
+    """
+    from hps_gym.envs.road_dist import DEFAULT_ROADS
+
+    if int(n_sine) != n_sine or n_sine < 0:
+        raise ValueError(f"n_sine={n_sine!r} must be a non-negative integer")
+    sine = next(r for r in DEFAULT_ROADS["roads"] if r["type"] == "sine")
+    strata = [list(s) for s in np.array_split(np.asarray(sine["frequency"]), n_sine)
+              if len(s)] if n_sine else []
+    rng = np.random.default_rng(seed)
+    taken = held_out_shapes()
+    out: list[Scenario] = []
+    for axle, load in AXLE_LOADS:
+        for k, freqs in enumerate(strata):
+            while True:
+                road = {"type": "sine", "frequency": float(rng.choice(freqs)),
+                        "amplitude": float(rng.choice(sine["amplitude"])), "phase": 0.0}
+                if road_shape(road) not in taken:
+                    break
+            out.append(Scenario("sine", f"train sine stratum {k}", axle, load, len(out), road,
+                                duration, WARMUP))
+    return out
+
+
 VALIDATION_SINES = (1.6, 3.4)
 """Validation sine frequencies [Hz] (off the 0.25 Hz grid of the training roads)."""
 VALIDATION_SINE_AMPLITUDE = 0.035

@@ -58,3 +58,10 @@ training:
     val_objective: 45.0461
     val_objective_paper: 51.1264
     val_objective_field: 38.9658
+trained_on:
+  text: the paper and field plants (front, rear; full, empty, 33% of the episodes
+    with a payload uniform in [0, 1]), the training roads, by DAgger from the MPC
+  payloads: true
+  plants:
+  - paper
+  - field
