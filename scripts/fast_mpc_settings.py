@@ -1,4 +1,4 @@
-"""The fast MPC's settings against IPOPT: return and step latency on four 1 s episodes.
+"""The fast MPC's settings against IPOPT: return and step latency on six 1 s episodes.
 
 Each setting of ``hps_gym.optimal.MPC(solver="sqp")`` (QP iterations per step,
 Levenberg-Marquardt regularisation) on the same episodes as the IPOPT MPC (horizon 20,
@@ -20,8 +20,12 @@ CASES = (("paper front full, sine 2 Hz 5 cm", {"axle": "front", "load": "full"},
          ("paper front full, bump 0.3 m ahead", {"axle": "front", "load": "full"},
           {"type": "half_sine", "speed": 5.0, "start": 0.3}),
          ("field rear empty, sine 2 Hz 5 cm", {"axle": "rear", "load": "empty", "plant": "field"},
-          {"type": "sine", "frequency": 2.0, "amplitude": 0.05}))
-SETTINGS = ((1, 0.01), (1, 0.1), (1, 1.0), (3, 0.1))
+          {"type": "sine", "frequency": 2.0, "amplitude": 0.05}),
+         ("paper rear empty, sine 3 Hz 3 cm", {"axle": "rear", "load": "empty"},
+          {"type": "sine", "frequency": 3.0, "amplitude": 0.03}),
+         ("paper rear empty, bump at 0.3 s, 3 m/s", {"axle": "rear", "load": "empty"},
+          {"type": "half_sine", "speed": 3.0, "start_time": 0.3}))
+SETTINGS = ((1, 0.01), (1, 0.1), (1, 1.0), (3, 0.1), (5, 0.1), (8, 0.1))
 """(iterations, regularisation) of the fast MPC."""
 
 

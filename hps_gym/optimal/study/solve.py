@@ -80,7 +80,8 @@ def fast_mpc_row(case: Case, scenario: Any, preview: bool, horizon: int, j_p: fl
                  j_b: float, j_c: float) -> tuple[dict[str, Any], Any]:
     """The fast MPC's row ``sqp_preview`` or ``sqp_flat`` of one scenario with its
     yardsticks and the latency of a control step (the whole ``predict``: p50, p99 and max
-    after the first step, which builds the solver); and its rollout."""
+    after the first step, which builds the solver; the mean solve time and real-time factor
+    over the same steps); and its rollout."""
     ro, m = run_mpc(scenario, preview, horizon, solver="sqp")
     steps = np.asarray(m.step_times[1:]) * 1e3
     note = (f"horizon {horizon} steps; Gauss-Newton SQP, {m.sqp_iterations} QPs per step; "
@@ -88,10 +89,10 @@ def fast_mpc_row(case: Case, scenario: Any, preview: bool, horizon: int, j_p: fl
             f"ms, max {steps.max():.2f} ms")
     if ro.episode_return > j_c:
         note += "; above the ceiling (re-solve to re-optimise from it)"
-    rtf = float(np.mean(m.step_times)) / scenario.config.dt
+    mean_step = float(np.mean(steps)) / 1e3  # after the first step, as the latency
     return _row(case, m.key, ro.episode_return, **yardstick_columns(ro.episode_return, j_p,
                                                                      j_b, j_c),
-                solve_time_s=float(np.mean(m.step_times)), real_time_factor=rtf,
+                solve_time_s=mean_step, real_time_factor=mean_step / scenario.config.dt,
                 iterations=float(m.sqp_iterations), note=note), ro
 
 

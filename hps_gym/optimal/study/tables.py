@@ -213,9 +213,10 @@ def _fast_mpc_table(rows: Sequence[dict[str, Any]]) -> list[str]:
         return []
     lines = ["", "## Fast MPC: latency of a control step", "",
              "The whole `predict` call of the Gauss-Newton SQP MPC (`hps_gym.optimal.sqp`: "
-             "linearise the horizon in compiled C, condense, a box QP with qrqp; "
-             f"{fast[0]['iterations']:.0f} iterations per step), after the first step of the "
-             "episode (which builds the solver), on one core of a shared 2-core machine:", "",
+             f"{fast[0]['iterations']:.0f} iterations per step, each linearising the horizon, "
+             "condensing and solving a box QP with qrqp, all in one compiled function), after "
+             "the first step of the episode (which builds the solver), on one core of a shared "
+             "2-core machine; RTF is the mean over the same steps over the 10 ms interval:", "",
              "| scenario | controller | return | IPOPT MPC return | p50 [ms] | p99 [ms] | "
              "max [ms] | RTF |", "|" + "---|" * 8]
     ipopt = {(r["scenario"], r["controller"]): r for r in rows
@@ -227,6 +228,14 @@ def _fast_mpc_table(rows: Sequence[dict[str, Any]]) -> list[str]:
         lat = (f"{m['p50']} | {m['p99']} | {m['max']}" if m else "- | - | -")
         lines.append(f"| {r['scenario']} | {r['controller']} | {r['episode_return']:.2f} | "
                      f"{j_ref} | {lat} | {r['real_time_factor']:.2f} |")
+    found = [m for m in (LATENCY.search(str(r["note"])) for r in fast) if m]
+    if found:
+        p50 = sorted(float(m["p50"]) for m in found)
+        p99 = [float(m["p99"]) for m in found]
+        lines += ["", f"Over the {len(found)} episodes: the median p50 is "
+                  f"{float(np.median(p50)):.2f} ms; the p99 is at most 10 ms (real time) on "
+                  f"{sum(v <= 10.0 for v in p99)} of them, and at most {max(p99):.2f} ms; the "
+                  f"largest single step took {max(float(m['max']) for m in found):.2f} ms."]
     return lines
 
 
