@@ -25,7 +25,7 @@ import numpy as np
 
 __all__ = ["measure", "main"]
 
-AGENTS = ("distill-preview", "sensors-v2", "preview-v2")
+AGENTS = ("distill-preview", "distill-preview-v2", "sensors-v2", "preview-v2")
 ROAD = {"type": "iso8608", "class": "D", "speed": 12.0, "seed": 0}
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -15,30 +16,53 @@ def test_page_is_the_report_of_the_committed_records():
     assert (ROOT / "docs" / "distillation.md").read_text() == render()
 
 
-def test_shipped_agent_is_the_recorded_pick():
-    from agents import load_pretrained
-    from agents.distill.report import NAME, RECORDS
+def _runs():
+    from agents.distill.report import RUNS
 
-    summary = yaml.safe_load((RECORDS / "summary.yml").read_text())
-    policy = load_pretrained(NAME)
+    base = ROOT / "docs" / "agents" / "distill"
+    return [(name, base / folder, recipe) for name, folder, recipe in RUNS
+            if (base / folder / "summary.yml").is_file()]
+
+
+def test_every_recipe_run_is_on_the_page():
+    names = [name for name, _, _ in _runs()]
+    assert names[0] == "distill-preview" and len(names) >= 1
+    page = (ROOT / "docs" / "distillation.md").read_text()
+    assert all(f"### `{name}`" in page for name in names)
+
+
+@pytest.mark.parametrize("run", range(2))
+def test_shipped_agent_is_the_recorded_pick(run):
+    from agents import load_pretrained
+
+    runs = _runs()
+    if run >= len(runs):
+        pytest.skip("this recipe has no committed run")
+    name, records, _ = runs[run]
+    summary = yaml.safe_load((records / "summary.yml").read_text())
+    policy = load_pretrained(name)
     assert policy.meta["training"]["best_round"] == summary["best_round"]
     assert policy.meta["round"] == summary["best_round"]
     assert policy.meta["training"]["labels"] == summary["labels"]
-    config = yaml.safe_load((RECORDS / "config.yml").read_text())
+    config = yaml.safe_load((records / "config.yml").read_text())
     assert policy.frame_stack == config["frame_stack"]
     assert policy.env_kwargs == config["env_kwargs"]
 
 
-def test_shipped_agent_describes_what_it_was_trained_on():
+@pytest.mark.parametrize("run", range(2))
+def test_shipped_agent_describes_what_it_was_trained_on(run):
     """The evaluation's `knows` column and its held-out caveat read this description."""
     from agents import load_pretrained
     from agents.describe import describe
     from agents.distill.config import load_recipe
-    from agents.distill.report import NAME
     from agents.distill.run import trained_on
 
-    policy = load_pretrained(NAME)
+    runs = _runs()
+    if run >= len(runs):
+        pytest.skip("this recipe has no committed run")
+    name, _, recipe = runs[run]
+    policy = load_pretrained(name)
     d = describe(policy.env_kwargs, policy.meta, policy.frame_stack)
     assert d.plants == ("paper", "field") and d.trained_payloads
     assert "history of 4 steps" in d.observes and "paper and field" in d.trained_on
-    assert policy.meta["trained_on"] == trained_on(load_recipe("distill/mpc_preview"))
+    assert policy.meta["trained_on"] == trained_on(load_recipe(recipe))

@@ -24,9 +24,13 @@ import yaml
 __all__ = ["render", "main"]
 
 ROOT = Path(__file__).resolve().parents[2]
-RECORDS = ROOT / "docs" / "agents" / "distill" / "mpc-preview"
+RUNS: tuple[tuple[str, str, str], ...] = (
+    ("distill-preview", "mpc-preview", "distill/mpc_preview"),
+    ("distill-preview-v2", "mpc-preview-v2", "distill/mpc_preview_v2"))
+"""(shipped agent, records folder under ``docs/agents/distill``, recipe) of each run."""
+RECORDS = ROOT / "docs" / "agents" / "distill" / RUNS[0][1]
 EVALUATION = ROOT / "docs" / "evaluation"
-NAME = "distill-preview"
+NAME = RUNS[0][0]
 FAMILIES = ("sine", "bump", "iso", "heldout", "all")
 
 
@@ -57,7 +61,11 @@ def _recipe(cfg: dict[str, Any]) -> list[str]:
         f"{f['epochs']} epochs over the aggregate per round, warm-started).",
         f"- **Episodes per round**: the benchmark's training road set "
         f"(`training_scenarios(n_default={cfg['n_default']}, n_iso={cfg['n_iso']}, "
-        f"seed={cfg['road_seed']} + round)`) on plants {cfg['plants']}, each strut, full and "
+        f"seed={cfg['road_seed']} + round)`"
+        + (f" and `stratified_sine_scenarios({cfg['n_sine']}, seed={cfg['road_seed']} + "
+           f"round)`: one sine in each of {cfg['n_sine']} frequency strata of the training "
+           "grid" if cfg.get("n_sine") else "")
+        + f") on plants {cfg['plants']}, each strut, full and "
         f"empty, {cfg['payload_fraction']:.0%} of them with a payload drawn uniform in "
         f"[0, 1]; {cfg['duration']:g} s each.",
         f"- **Mixing**: per round, the probability that a step plays the teacher's action: "
@@ -131,7 +139,8 @@ def _bar(records: Path, best: dict[str, str]) -> list[str]:
 def _evaluation(name: str, evaluation: Path) -> list[str]:
     summary, comp = evaluation / "summary.csv", evaluation / "comparisons.csv"
     key = f"agent:{name}"
-    rows = [r for r in _rows(summary) if r["controller"] == key] if summary.is_file() else []
+    rows = [r for r in _rows(summary) if r["controller"] == key and r["family"] in FAMILIES
+            ] if summary.is_file() else []
     if not rows:
         return [f"`{key}` has no rows in `{summary.relative_to(ROOT)}` yet."]
     pairs = {(r["plant"], r["family"]): r for r in _rows(comp) if r["controller"] == key}
@@ -191,59 +200,90 @@ def _ceiling(name: str, path: Path) -> list[str]:
     return lines
 
 
-def render(records: Path = RECORDS, evaluation: Path = EVALUATION, name: str = NAME,
-           ceiling: Path | None = None) -> str:
-    """The page's Markdown."""
+def _run_section(name: str, records: Path, recipe: str) -> list[str]:
     cfg = yaml.safe_load((records / "config.yml").read_text())
     summary = yaml.safe_load((records / "summary.yml").read_text())
     curves = _rows(records / "curves.csv")
     command = (records / "command.txt").read_text().strip()
     step = summary.get("step_us")
-    labels = int(summary["labels"])
+    lines = [f"### `{name}` (`configs/{recipe}.yml`)", "",
+             "Regenerate the run, its records and the shipped agent (the labels are not "
+             "committed; the recipe and its seeds regenerate them):", "", f"    {command}", "",
+             *_recipe(cfg), "", *_round_table(curves), "",
+             f"Selection rule (fixed before any evaluation): {summary['selection_rule']}. "
+             f"Picked: round {summary['best_round']}. Labelled steps: "
+             f"{int(summary['labels']):,}; wall time of the run: "
+             f"{float(summary['wall_time_s']) / 60:.1f} min.", "", *_bar(records, summary["best"])]
+    if step:
+        lines += [f"Step of the exported policy when it was shipped (`predict` on one "
+                  f"observation, numpy, {step['n']:,} steps of the labels): p50 "
+                  f"{step['p50']:.1f} us, p99 {step['p99']:.1f} us, max {step['max']:.1f} us.",
+                  ""]
+    return lines
+
+
+def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
+    """The recipes' picked rounds side by side on validation (the pick between them)."""
+    if len(runs) < 2:
+        return []
+    best = {name: yaml.safe_load((rec / "summary.yml").read_text())["best"]
+            for name, rec, _ in runs}
+    plants = [k[len("val_objective_"):] for k in next(iter(best.values()))
+              if k.startswith("val_objective_")]
+    lines = ["## Between the recipes", "",
+             "Each recipe's picked round on the same validation episodes (mean validation "
+             "objective):", "", "| agent | labels | " + " | ".join(plants) + " | mean |",
+             "|---|---|" + "---|" * (len(plants) + 1)]
+    for name, b in best.items():
+        lines.append(f"| `{name}` | {int(b['labels']):,} | "
+                     + " | ".join(f"{float(b[f'val_objective_{p}']):+.2f}" for p in plants)
+                     + f" | {float(b['val_objective']):+.2f} |")
+    pick = max(best, key=lambda n: float(best[n]["val_objective"]))
+    return [*lines, "", f"The validation pick between the recipes is `{pick}`; both are "
+            "shipped and evaluated below.", ""]
+
+
+def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str | None = None,
+           ceiling: Path | None = None) -> str:
+    """The page's Markdown: every run of :data:`RUNS` whose records exist (or the one run
+    ``name`` with ``records``)."""
+    base = ROOT / "docs" / "agents" / "distill"
+    if records is not None:
+        runs = [(name or NAME, records, "distill/mpc_preview")]
+    else:
+        runs = [(n, base / folder, recipe) for n, folder, recipe in RUNS
+                if (base / folder / "summary.yml").is_file()]
+    loads = [f"`agents.load_pretrained({n!r})`" for n, _, _ in runs]
     lines = [
-        "# A policy distilled from the fast preview MPC",
+        "# Policies distilled from the fast preview MPC",
         "",
-        f"`agents.load_pretrained(\"{name}\")` is a small MLP that imitates the fast MPC "
-        "(`hps_gym.optimal.MPC(solver=\"sqp\")`). The MPC needs the plant's full state, a "
-        "model and about 15 ms a step. The student needs only what a truck can measure, and "
-        "its step takes microseconds. It was made by DAgger (Ross et al., 2011): roll out the "
-        "current student, label every state it visits with the MPC, aggregate, refit.",
-        "",
-        "Regenerate the run, its records and the shipped agent (the labels are not "
-        "committed; the recipe and its seeds regenerate them):",
-        "",
-        f"    {command}",
+        f"{', '.join(loads)}: small MLPs "
+        "that imitate the fast MPC (`hps_gym.optimal.MPC(solver=\"sqp\")`). The MPC needs "
+        "the plant's full state, a model and milliseconds a step. The student needs only what "
+        "a truck can measure, and its step takes microseconds. Each was made by DAgger (Ross "
+        "et al., 2011): roll out the current student, label every state it visits with the "
+        "MPC, aggregate, refit.",
         "",
         "This page: `python -m agents.distill.report`.",
         "",
-        "## Recipe (`configs/distill/mpc_preview.yml`)",
-        "",
-        *_recipe(cfg),
-        "",
-        "## Rounds",
+        "## Recipes and rounds",
         "",
         "Every round is scored on the benchmark's validation split: both plants, each strut "
         "and load, the benchmark reward, objective score against the passive strut, as "
         "`hps-gym train` validates. \"Load\" is the 1-minute load average at the end of the "
         "round, on 2 cores (n/a: labels made before the load was recorded with them).",
         "",
-        *_round_table(curves),
-        "",
-        f"Selection rule (fixed before any evaluation): {summary['selection_rule']}. "
-        f"Picked: round {summary['best_round']}. Labelled steps: {labels:,}; wall time of "
-        f"the run: {float(summary['wall_time_s']) / 60:.1f} min.",
-        "",
-        *_bar(records, summary["best"]),
     ]
-    if step:
-        lines += [f"Step of the exported policy when it was shipped (`predict` on one "
-                  f"observation, numpy, {step['n']:,} steps of the labels): p50 "
-                  f"{step['p50']:.1f} us, p99 {step['p99']:.1f} us, max {step['max']:.1f} us.",
-                  ""]
-    lines += _step_cost(records.parent / "policy_step.json", name)
-    lines += ["## Evaluation (`hps-gym evaluate`)", "", *_evaluation(name, evaluation), "",
-              "## Ceiling scenarios (`hps-gym ceiling --add-agents`)", "",
-              *_ceiling(name, ceiling or _ceiling_csv()), ""]
+    for n, rec, recipe in runs:
+        lines += _run_section(n, rec, recipe)
+    lines += _between(runs)
+    lines += _step_cost(base / "policy_step.json", runs[0][0])
+    lines += ["## Evaluation (`hps-gym evaluate`)", ""]
+    for n, _, _ in runs:
+        lines += [f"### `{n}`", "", *_evaluation(n, evaluation), ""]
+    lines += ["## Ceiling scenarios (`hps-gym ceiling --add-agents`)", ""]
+    for n, _, _ in runs:
+        lines += [f"### `{n}`", "", *_ceiling(n, ceiling or _ceiling_csv()), ""]
     return "\n".join(lines)
 
 

@@ -29,7 +29,7 @@ from hps_gym.analysis.rollout import Policy
 
 __all__ = ["JobResult", "agent_policy", "classical_policies", "evaluate", "main", "run_job"]
 
-DEFAULT_AGENTS = ("sensors-v2", "preview-v2", "td3-long", "distill-preview")
+DEFAULT_AGENTS = ("sensors-v2", "preview-v2", "td3-long", "distill-preview", "distill-preview-v2")
 """The shipped agents the main job evaluates (when an entry point can load them)."""
 NOMINAL_LOAD = "full"
 """Payload of the load-blind law's strut model: the paper's design case."""
