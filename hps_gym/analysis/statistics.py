@@ -214,13 +214,15 @@ def mean_value(rows: Sequence[Row], controller: str, metric: str,
 
 
 def paired_difference(rows: Sequence[Row], a: str, b: str, cases: Cases = None,
-                      reference: str = "passive", level: float = 0.95) -> Estimate:
+                      reference: str = "passive", level: float = 0.95,
+                      pair: Callable[[Row, Row], float] = objective_pair) -> Estimate:
     """Objective of controller a minus that of b [% points], paired by case and seed
-    (stratified over families for strata), with its interval."""
+    (stratified over families for strata), with its interval; ``pair``: another paired
+    score against the reference than the objective (e.g. one axle's share of it)."""
     def diff_seeds(cs: Iterable[str] | None) -> list[float]:
         cs = None if cs is None else list(cs)
-        oa = per_seed(rows, a, reference, objective_pair, cs)
-        ob = per_seed(rows, b, reference, objective_pair, cs)
+        oa = per_seed(rows, a, reference, pair, cs)
+        ob = per_seed(rows, b, reference, pair, cs)
         return [oa[k] - ob[k] for k in oa if k in ob]
 
     if isinstance(cases, Mapping) and len(cases) > 1:

@@ -39,8 +39,8 @@ from hps_gym.analysis.frontier import frontier_at, frontier_gain
 from hps_gym.analysis.metrics import KINDS
 from hps_gym.analysis.suite import FAMILIES
 
-__all__ = ["FAMILY_ORDER", "LATER_COLUMNS", "SUMMARY_COLUMNS", "curves", "frontier_inside",
-           "strata", "summarise"]
+__all__ = ["FAMILY_ORDER", "LATER_COLUMNS", "SUMMARY_COLUMNS", "apply_sign_rule", "curves",
+           "frontier_inside", "strata", "summarise"]
 
 Row = Mapping[str, Any]
 REFERENCE = "passive"
@@ -205,13 +205,16 @@ SIGNED = ("wk_change", "dlc_change", "peak_travel_change", "vdv_change")
 """Columns the sign rule applies to (with their ``_lo``/``_hi``)."""
 
 
-def _apply_sign_rule(table: list[dict[str, Any]]) -> None:
+def apply_sign_rule(table: list[dict[str, Any]], columns: Sequence[str] = SIGNED) -> None:
+    """Empty the ``all`` rows' change ``columns`` (and their ``_lo``/``_hi``) whose mean has
+    different signs in different evaluation families, naming them in ``withheld``
+    (appended to what is there)."""
     by_key = {(r["controller"], r["plant"], r["family"]): r for r in table}
     for r in table:
         if r["family"] != "all":
             continue
-        withheld = []
-        for col in SIGNED:
+        withheld = [w for w in str(r.get("withheld") or "").split(";") if w]
+        for col in columns:
             signs = {np.sign(by_key[(r["controller"], r["plant"], f)][col]) for f in FAMILIES
                      if (r["controller"], r["plant"], f) in by_key}
             signs = {s for s in signs if np.isfinite(s)}
@@ -250,5 +253,5 @@ def summarise(rows: Sequence[Row], labels: Mapping[str, str] | None = None
                 if cs:
                     table.append(_row(prow, ctrl, names[ctrl], plant, fam, cs,
                                       crv.get((plant, fam))))
-    _apply_sign_rule(table)
+    apply_sign_rule(table)
     return table, crv

@@ -105,7 +105,7 @@ class Objective:
 
 
 def _minimise(f: Callable[[Sequence[float]], float], bounds: Sequence[tuple[float, float]],
-              n_grid: int, xatol: float = 0.01) -> list[float]:
+              n_grid: int, xatol: float = 0.01, maxfev: int = 80) -> list[float]:
     if len(bounds) == 1:
         res = optimize.minimize_scalar(lambda v: f([v]), bounds=bounds[0], method="bounded",
                                        options={"xatol": xatol})
@@ -117,13 +117,19 @@ def _minimise(f: Callable[[Sequence[float]], float], bounds: Sequence[tuple[floa
     grid = [np.linspace(lo, hi, n_grid) for lo, hi in bounds]
     x0 = min(itertools.product(*grid), key=f)
     res = optimize.minimize(f, np.array(x0), method="Powell", bounds=bounds,
-                            options={"xtol": 0.02, "ftol": 1e-4, "maxfev": 80})
+                            options={"xtol": 0.02, "ftol": 1e-4, "maxfev": maxfev})
     return list(res.x) if f(res.x) < f(x0) else list(x0)
 
 
 def tune(key: str, obj: Objective, names: Sequence[str], bounds: Sequence[tuple[float, float]],
-         n_grid: int, xatol: float = 0.01) -> dict[str, Any]:
-    """Tune the gains ``names`` of controller ``key``: maximise the training objective."""
+         n_grid: int, xatol: float = 0.01, maxfev: int = 80) -> dict[str, Any]:
+    """Tune the gains ``names`` of controller ``key``: maximise the training objective.
+
+    ``obj`` is anything with :class:`Objective`'s ``score(key, gains)``, ``log`` and
+    ``plant`` (the half-truck's is :class:`hps_gym.analysis.half_truck.tuning.Objective`);
+    one gain: bounded Brent to ``xatol``, ends checked; more: the best point of a grid of
+    ``n_grid`` per gain, then Powell with at most ``maxfev`` evaluations.
+    """
     cache: dict[tuple[float, ...], float] = {}
 
     def f(x: Sequence[float]) -> float:
@@ -134,7 +140,7 @@ def tune(key: str, obj: Objective, names: Sequence[str], bounds: Sequence[tuple[
         return cache[x]
 
     gains = {k: round(v, 4) for k, v in _gains(names, _minimise(f, bounds, n_grid,
-                                                                xatol)).items()}
+                                                                xatol, maxfev)).items()}
     score = obj.score(key, gains)
     return {"gains": gains, "objective": round(score["objective"], 4),
             "terms": {k: round(v, 4) for k, v in score.items() if k != "objective"},
