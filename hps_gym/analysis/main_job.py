@@ -27,7 +27,8 @@ from hps_gym.analysis import rollout, suite
 from hps_gym.analysis.candidates import CandidateError, load_candidate
 from hps_gym.analysis.rollout import Policy
 
-__all__ = ["JobResult", "agent_policy", "classical_policies", "evaluate", "main", "run_job"]
+__all__ = ["MODELS", "JobResult", "agent_policy", "classical_policies", "evaluate", "main",
+           "run_job"]
 
 DEFAULT_AGENTS = ("sensors-v2", "preview-v2", "td3-long", "distill-preview")
 """The shipped agents the main job evaluates (when an entry point can load them)."""
@@ -262,12 +263,36 @@ def evaluate(policies: Callable[[str], Sequence[Policy]], out: str | Path,
                         frontier=frontier)
 
 
+MODELS = ("quarter_car", "half_truck")
+"""The models ``--model`` selects: the quarter car (this job) or the half-truck
+(:mod:`hps_gym.analysis.half_truck.job`, its own options)."""
+
+
+def _model(argv: Sequence[str]) -> tuple[str, list[str]]:
+    """``--model`` (default ``quarter_car``) and the other arguments.
+
+    Raises:
+        SystemExit: an unknown model, naming the valid ones.
+    """
+    p = argparse.ArgumentParser(prog="hps-gym evaluate", add_help=False)
+    p.add_argument("--model", default=MODELS[0])
+    ns, rest = p.parse_known_args(list(argv))
+    if ns.model not in MODELS:
+        raise SystemExit(f"hps-gym evaluate: unknown --model {ns.model!r}; valid: "
+                         f"{list(MODELS)}")
+    return ns.model, rest
+
+
 def _parse(argv: Sequence[str]) -> argparse.Namespace:
     p = argparse.ArgumentParser(
         prog="hps-gym evaluate",
         description="The benchmark: every controller on the declared objective, against "
                     "the passive frontier, per plant and road family, with 95 % intervals "
                     "over road seeds; writes OUT/evaluation.md, OUT/summary.csv and figures.")
+    p.add_argument("--model", default=MODELS[0], choices=MODELS,
+                   help="quarter_car (default: this report) or half_truck (the half-truck "
+                        "section, docs/evaluation/half_truck; `hps-gym evaluate --model "
+                        "half_truck --help` lists its options)")
     p.add_argument("--out", default="evaluation-report",
                    help="output folder (default: ./evaluation-report; the committed report: "
                         "docs/evaluation)")
@@ -334,6 +359,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     from hps_gym.controllers import CONTROLLER_KEYS
 
     argv = list(sys.argv[1:] if argv is None else argv)
+    model, rest = _model(argv)
+    if model == "half_truck":
+        from hps_gym.analysis.half_truck import job
+
+        return job.main(rest)
     args = _parse(argv)
     plants = list(rollout.plants()) if args.plants == "all" else \
         _choices(args.plants, rollout.plants(), "plant(s)")

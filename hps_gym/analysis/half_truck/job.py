@@ -1,0 +1,148 @@
+"""``hps-gym evaluate --model half_truck``: tune on the training roads, evaluate, report.
+
+Per plant (one worker process each, forked; at most one per CPU): the choices of
+:func:`hps_gym.analysis.half_truck.tuning.tune_plant` on the training and validation
+roads, then every controller of :func:`hps_gym.analysis.half_truck.policies.policies`
+over the evaluation families and the held-out family. Writes to ``--out``:
+``summary.csv``, ``comparisons.csv`` (:mod:`hps_gym.analysis.half_truck.tables`),
+``run.json`` (the command, times and tuning records) and ``evaluation.md``, generated
+from those three files alone (:mod:`hps_gym.analysis.half_truck.report`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from hps_gym.analysis import rollout as qc_rollout
+from hps_gym.analysis import suite
+from hps_gym.analysis.half_truck import policies as pol
+from hps_gym.analysis.half_truck import report, scenarios, tables, tuning
+from hps_gym.analysis.half_truck.rollout import run
+from hps_gym.analysis.report import csv_text
+from hps_gym.files import write_atomic
+
+__all__ = ["PROG", "main", "run_plant", "write"]
+
+PROG = "hps-gym evaluate --model half_truck"
+DEFAULT_OUT = "evaluation-report/half_truck"
+
+
+def _log(quiet: bool) -> Any:
+    if quiet:
+        return lambda msg: None
+    return lambda msg: print(f"{PROG}: {msg}", file=sys.stderr, flush=True)
+
+
+def run_plant(args: tuple[str, int, bool]) -> dict[str, Any]:
+    """Tune and evaluate one plant (``(plant, seeds, quiet)``; in a worker or here): its
+    tuning record, policies' labels and keys, episode rows, wall and CPU time [s]."""
+    from threadpoolctl import threadpool_limits
+
+    plant, seeds, quiet = args
+    t0, c0 = time.perf_counter(), time.process_time()
+    # a policy's small matrix products are far slower on a thread pool than on one thread
+    with threadpool_limits(limits=1):
+        record = tuning.tune_plant(plant, _log(quiet))
+        pols = pol.policies(record)
+        scen = [*scenarios.evaluation(seeds), *scenarios.heldout(seeds)]
+        rows = run(pols, scen, plant, progress=not quiet)
+    return {"plant": plant, "record": record, "rows": rows,
+            "policies": [(p.key, p.label, p.best) for p in pols],
+            "times": (time.perf_counter() - t0, time.process_time() - c0)}
+
+
+def _jobs(n_plants: int, jobs: int | None) -> int:
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    default = max(1, min(n_plants, cpus or 1))
+    return default if jobs is None else max(1, min(int(jobs), n_plants))
+
+
+def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall_time: float,
+          jobs: int, seeds: int) -> Path:
+    """Write the report's four files from the plants' results; returns the Markdown path."""
+    from hps_gym.analysis.rollout import Policy
+
+    out = Path(out)
+    rows = [r for res in results for r in res["rows"]]
+    policies = {res["plant"]: [Policy(k, label, lambda c: None, best=best)
+                               for k, label, best in res["policies"]] for res in results}
+    preview = {res["plant"]: (pol.preview_key(res["record"]["preview"]["base"]),
+                              res["record"]["preview"]["base"]) for res in results}
+    summary = csv_text(tables.summary_rows(rows), tables.SUMMARY_COLUMNS)
+    comps = csv_text(tables.comparison_rows(rows, policies, preview), tables.COMPARISON_COLUMNS)
+    train, val = scenarios.training(), scenarios.validation()
+    meta = {"command": command, "wall_time": round(wall_time, 1), "jobs": jobs, "seeds": seeds,
+            "plant_times": {res["plant"]: [round(t, 1) for t in res["times"]]
+                            for res in results},
+            "suite_version": suite.SUITE_VERSION, "sine_speed": scenarios.SINE_SPEED,
+            "loads": sorted({str(s.load) for s in scenarios.evaluation(1)}),
+            "training_episodes": len(train), "validation_episodes": len(val),
+            "budget": ("one gain: Brent to 0.05 in log10 zeta; two gains: a 3 x 3 grid then "
+                       "at most 15 Powell evaluations; three: a 2 x 2 x 2 grid then 15"),
+            "labels": {res["plant"]: {k: label for k, label, _ in res["policies"]}
+                       for res in results},
+            "preview": preview,
+            "tuning": {res["plant"]: res["record"] for res in results}}
+    write_atomic(out / "summary.csv", summary)
+    write_atomic(out / "comparisons.csv", comps)
+    write_atomic(out / "run.json", json.dumps(meta, indent=1, sort_keys=False) + "\n")
+    path = out / "evaluation.md"
+    write_atomic(path, report.markdown(report.parse_csv(summary), report.parse_csv(comps),
+                                       json.loads(json.dumps(meta))))
+    return path
+
+
+def _parse(argv: Sequence[str]) -> argparse.Namespace:
+    p = argparse.ArgumentParser(
+        prog=PROG, description="The half-truck section of the benchmark: passive, the best "
+        "fixed openings, each law per strut and the wheelbase-preview law, tuned on the "
+        "training roads, per plant and road family with 95 % intervals; writes "
+        "OUT/evaluation.md, summary.csv, comparisons.csv and run.json.")
+    p.add_argument("--out", default=DEFAULT_OUT,
+                   help=f"output folder (default: ./{DEFAULT_OUT}; the committed report: "
+                        "docs/evaluation/half_truck)")
+    p.add_argument("--plants", default="all",
+                   help=f"comma-separated plants or 'all' (valid: "
+                        f"{', '.join(qc_rollout.plants())})")
+    p.add_argument("--seeds", type=int, default=suite.N_SEEDS,
+                   choices=range(1, suite.N_SEEDS + 1), metavar=f"1-{suite.N_SEEDS}",
+                   help=f"road seeds per road (default {suite.N_SEEDS})")
+    p.add_argument("--jobs", type=int, default=None,
+                   help="worker processes, one plant each (default: one per plant, at most "
+                        "one per CPU)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    return p.parse_args(list(argv))
+
+
+def main(argv: Sequence[str] | None = None, command: str | None = None) -> int:
+    """Run the half-truck job and write its report; prints the report's path."""
+    import multiprocessing
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = _parse(argv)
+    valid = qc_rollout.plants()
+    plants = list(valid) if args.plants == "all" else \
+        [x.strip() for x in args.plants.split(",") if x.strip()]
+    bad = [x for x in plants if x not in valid]
+    if bad or not plants:
+        raise SystemExit(f"{PROG}: unknown plant(s) {bad or [args.plants]}; valid: "
+                         f"{list(valid)}")
+    jobs = _jobs(len(plants), args.jobs)
+    work = [(p, args.seeds, args.quiet) for p in plants]
+    t0 = time.perf_counter()
+    if jobs > 1 and "fork" in multiprocessing.get_all_start_methods():
+        with multiprocessing.get_context("fork").Pool(jobs) as pool:
+            results = pool.map(run_plant, work, chunksize=1)
+    else:
+        results = [run_plant(w) for w in work]
+    path = write(args.out, results, command or " ".join([PROG, *argv]),
+                 time.perf_counter() - t0, jobs, args.seeds)
+    print(f"Report: {Path(path).resolve()}")
+    return 0

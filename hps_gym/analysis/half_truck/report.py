@@ -1,0 +1,220 @@
+"""The half-truck report: Markdown generated from its own ``summary.csv``,
+``comparisons.csv`` and ``run.json`` (nothing else), so that every number in the text is
+one of the files' (``tests/test_half_truck_evaluation.py`` regenerates the committed
+report from the committed files).
+
+Words follow the quarter car's rules (:mod:`hps_gym.analysis.phrases`): "better" or
+"worse" only when the 95 % interval of a paired difference excludes zero, n beside every
+interval, and a finding is stated only where its row exists.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from hps_gym.analysis.phrases import FAMILY_LABELS, fmt, md_table, num
+from hps_gym.analysis.suite import FAMILIES
+
+__all__ = ["TEXT_COLUMNS", "markdown", "parse_csv", "read_csv"]
+
+Row = Mapping[str, Any]
+TEXT_COLUMNS = frozenset({"controller", "label", "plant", "family", "withheld", "versus",
+                          "metric", "unit", "verdict"})
+"""CSV columns kept as text; every other non-empty field is a number (empty: NaN)."""
+FAMILY_ORDER = (*FAMILIES, "heldout", "all")
+METRIC_LABELS = {"objective": "objective", "rear_objective": "rear axle's objective",
+                 "aw_rms_rear": "rear body-point Wk RMS", "dlc_rear": "rear dynamic tire load",
+                 "travel_peak_rear": "rear peak travel", "aw_rms": "seat Wk RMS",
+                 "pitch_acc_rms": "RMS pitch acceleration"}
+
+
+def parse_csv(text: str) -> list[dict[str, Any]]:
+    """Rows of a CSV written by :func:`hps_gym.analysis.report.csv_text`, numbers as floats
+    (NaN for an empty field), :data:`TEXT_COLUMNS` as text."""
+    out = []
+    for r in csv.DictReader(io.StringIO(text)):
+        out.append({k: v if k in TEXT_COLUMNS else (float(v) if v != "" else math.nan)
+                    for k, v in r.items()})
+    return out
+
+
+def read_csv(path: str | Path) -> list[dict[str, Any]]:
+    """:func:`parse_csv` of a file."""
+    return parse_csv(Path(path).read_text())
+
+
+def _est(r: Row, col: str) -> tuple[float, float, float]:
+    return r[col], r.get(f"{col}_lo", math.nan), r.get(f"{col}_hi", math.nan)
+
+
+def _diff(r: Row) -> str:
+    unit = "" if r["unit"] == "% points" else " %"
+    return f"{fmt(_est(r, 'difference'))}{unit} (n = {int(r['n'])}, {r['verdict']})"
+
+
+def _gains(gains: Mapping[str, Any]) -> str:
+    return ", ".join(f"{k} = {v:.4g}" for k, v in gains.items()) or "-"
+
+
+def _controllers(run: Mapping[str, Any]) -> list[str]:
+    body = []
+    for plant, rec in run["tuning"].items():
+        items = [("passive", "Passive (paper's 7.5 mm, both struts)", {}, None, None)]
+        fx = rec["fixed"]
+        items.append(("best_fixed", "Best fixed openings (front, rear)", fx["gains"],
+                      fx["objective"], fx["validation_objective"]))
+        for key, law in rec["laws"].items():
+            label = run["labels"][plant][key] + (" (best law)" if key == rec["best_law"] else "")
+            items.append((key, label, law["gains"], law["objective"],
+                          law["validation_objective"]))
+        pv = rec["preview"]
+        items.append((run["preview"][plant][0], run["labels"][plant][run["preview"][plant][0]],
+                      pv["gains"], pv["objective"], pv["validation_objective"]))
+        for key, label, gains, train, val in items:
+            body.append([plant, f"`{key}`", label, _gains(gains),
+                         "-" if train is None else f"{train:+.2f}",
+                         "-" if val is None else f"{val:+.2f}"])
+    return md_table(["plant", "key", "controller", "gains / openings",
+                     "training objective [%]", "validation objective [%]"], body)
+
+
+def _family_table(summary: Sequence[Row], plant: str, fam: str) -> list[str]:
+    rows = [r for r in summary if r["plant"] == plant and r["family"] == fam]
+    body = [[r["label"], fmt(_est(r, "objective")), fmt(_est(r, "wk_change")),
+             fmt(_est(r, "pitch_change")), fmt(_est(r, "dlc_change")),
+             fmt(_est(r, "wk_rear_change")), fmt(_est(r, "dlc_rear_change")),
+             fmt(_est(r, "rear_objective")), num(r["stops_s"], 3),
+             num(r["valve_activity"], 2)] for r in rows]
+    head = ["controller", "objective [%]", "seat Wk RMS [%]", "pitch acc. [%]",
+            "dyn. tire load [%]", "rear Wk RMS [%]", "rear dyn. tire load [%]",
+            "rear axle's objective [%]", "stops [s]", "valve activity [1/s]"]
+    out = md_table(head, body)
+    if rows:
+        n = int(rows[0]["n_seeds"])
+        what = (f"n = {n} road seeds in all, stratified over {', '.join(FAMILIES)}"
+                if fam == "all" else f"n = {n} road seeds")
+        out += [f"Intervals: 95 % Student-t, {what}; changes in % of the passive truck "
+                "(geometric means), paired by road and seed.", ""]
+        withheld = sorted({w for r in rows for w in str(r.get("withheld") or "").split(";")
+                           if w})
+        if withheld:
+            out += ["n/a: a change whose sign differs between the families is not averaged "
+                    f"across them ({', '.join(withheld)}).", ""]
+    return out
+
+
+def _best_line(summary: Sequence[Row], comparisons: Sequence[Row], plant: str, fam: str,
+               best_law: str, label: str) -> str:
+    rows = [r for r in summary if r["plant"] == plant and r["family"] == fam
+            and r["controller"] != "passive"]
+    top = max(rows, key=lambda r: r["objective"] if math.isfinite(r["objective"]) else -1e300)
+    text = (f"- **{label}**: highest objective: {top['label']}, "
+            f"{fmt(_est(top, 'objective'))} %")
+    if top["controller"] != best_law:
+        c = [r for r in comparisons if r["plant"] == plant and r["family"] == fam
+             and r["controller"] == top["controller"] and r["versus"] == best_law
+             and r["metric"] == "objective"]
+        if c:
+            text += f"; against the best law: {_diff(c[0])} points"
+    return text + "."
+
+
+def _preview_lines(comparisons: Sequence[Row], plant: str, key: str, base: str,
+                   labels: Mapping[str, str]) -> list[str]:
+    out = []
+    for fam in FAMILY_ORDER:
+        rows = {r["metric"]: r for r in comparisons if r["plant"] == plant
+                and r["family"] == fam and r["controller"] == key and r["versus"] == base}
+        if not rows:
+            continue
+        items = "; ".join(f"{METRIC_LABELS[m]} {_diff(r)}" for m, r in rows.items())
+        out.append(f"- **{labels[fam]}**: {items}.")
+    return out
+
+
+def _headline(comparisons: Sequence[Row], plant: str, key: str, base: str) -> str:
+    by = {r["metric"]: r for r in comparisons if r["plant"] == plant and r["family"] == "all"
+          and r["controller"] == key and r["versus"] == base}
+    wk, ro, obj = by["aw_rms_rear"], by["rear_objective"], by["objective"]
+    return (f"**What the wheelbase preview buys the rear axle ({plant} plant, evaluation "
+            f"suite, against the same law without it)**: rear body-point Wk RMS "
+            f"{_diff(wk)}; the rear axle's objective {_diff(ro)} points; the whole truck's "
+            f"objective {_diff(obj)} points.")
+
+
+def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[str, Any]
+             ) -> str:
+    """The report's Markdown from the parsed ``summary.csv`` and ``comparisons.csv``
+    (:func:`read_csv`) and ``run.json`` (command, times, tuning records, labels)."""
+    plants = list(run["tuning"])
+    labels = {**FAMILY_LABELS, "sine": f"sine (the paper's, driven at {run['sine_speed']:g} m/s)"}
+    times = ", ".join(f"{p} {t[0]:.0f} s ({t[1]:.0f} s CPU)"
+                      for p, t in run["plant_times"].items())
+    out = [
+        "# Evaluation: the half-truck (HPSHalfTruck-v0)", "",
+        f"Generated by `{run['command']}` ({run['wall_time']:.0f} s wall time in "
+        f"{run['jobs']} process{'es' if run['jobs'] > 1 else ''}: {times}; suite version "
+        f"{run['suite_version']}, {run['seeds']} road seeds per road). Generated file: rerun "
+        "the command rather than editing it; `summary.csv`, `comparisons.csv` and "
+        "`run.json` beside it hold every number.", "",
+        "**Objective**: the env's default reward (docs/objective.md: ISO 2631-1 Wk comfort "
+        "at the operator's seat, bounce plus pitch lever arm, and each axle's travel, tire "
+        "load and chatter), normalised per episode as 100 (R - R_passive) / |R_passive|: "
+        "the passive truck (both struts at the paper's 7.5 mm) scores 0, higher is better. "
+        "**The rear axle's objective** is the same score of the rear axle's own terms "
+        "(travel, tire load, chatter; the seat's comfort left out). Changes are in % of the "
+        "passive truck (geometric means); the rear Wk RMS is that of the body point above "
+        "the rear strut. Metrics are from a 1 kHz replay of each episode's commands. "
+        "Intervals: 95 % Student-t over the road seeds, paired by road and seed; `all` "
+        "stratifies the three evaluation families (equal weights); n beside every "
+        "interval.", "",
+        "**Roads**: the quarter car's splits (`hps_gym.analysis.suite`), each road for the "
+        f"whole truck at the loads {', '.join(run['loads'])} (held-out: also the mid "
+        "payload). The quarter car's sines by frequency (rig inputs) are driven at "
+        f"{run['sine_speed']:g} m/s, so the rear tire meets every road a wheelbase later. "
+        f"Tuning saw only the training roads ({run['training_episodes']} episodes of 10 s); "
+        f"the best law is the law with the highest objective on the validation roads "
+        f"({run['validation_episodes']} episodes); no tuning saw the evaluation families "
+        "or the held-out family.", "",
+        "**Gains**: retuned on the half-truck (not the quarter car's): one gain set per "
+        "plant for both struts and both payloads, each law scaling it with its strut's "
+        "quarter car, by the quarter car's routine (`hps_gym.analysis.tuning.tune`) with a "
+        f"smaller budget ({run['budget']}). The best fixed openings: one (front, rear) pair "
+        "per plant, a 3 x 3 grid then Powell. The wheelbase-preview law "
+        "(`hps_gym.half_truck.controllers.WheelbasePreview`) is the best law plus a rear "
+        "feed-forward gain x min(|front deflection rate where the rear axle will be| / "
+        "0.3 m/s, 1) on the rear valve's action, its gain (in [-1, 2]; negative closes the "
+        "rear valve) and look-ahead (0.03, 0.1 or 0.2 s) chosen on the training roads; the "
+        "same best law without it is its paired reference.", "",
+        "**Not yet built for the half-truck**, so absent here (no rows): the MPC with and "
+        "without wheelbase preview, the offline ceiling, SB3 agents, and the passive "
+        "frontier (no fixed-opening sweep: the frontier-gain and ceiling columns of the "
+        "quarter car's summary are left out of `summary.csv`).", "",
+        "## Controllers", "", *_controllers(run),
+    ]
+    for plant in plants:
+        key, base = run["preview"][plant]
+        out += [f"## {plant} plant", "", _headline(comparisons, plant, key, base), "",
+                "### Wheelbase preview against the same law without it", "",
+                f"{run['labels'][plant][key]} against {run['labels'][plant][base]}, paired "
+                "differences (objectives in % points, higher is better; the others in % of "
+                "the law without preview, lower is better):", "",
+                *_preview_lines(comparisons, plant, key, base, labels), "",
+                "### Highest objective per family", ""]
+        best = run["tuning"][plant]["best_law"]
+        for fam in FAMILY_ORDER:
+            if any(r["plant"] == plant and r["family"] == fam for r in summary):
+                out.append(_best_line(summary, comparisons, plant, fam, best, labels[fam]))
+        out.append("")
+        for fam in FAMILY_ORDER:
+            if any(r["plant"] == plant and r["family"] == fam for r in summary):
+                extra = " (robustness)" if fam == "heldout" else ""
+                out += [f"### {labels[fam]}{extra}", "",
+                        *_family_table(summary, plant, fam)]
+    out += ["## Regenerate", "", "```", run["command"], "```", ""]
+    return "\n".join(out)
