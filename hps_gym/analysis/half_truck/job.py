@@ -28,7 +28,7 @@ from hps_gym.analysis.half_truck.rollout import run
 from hps_gym.analysis.report import csv_text
 from hps_gym.files import write_atomic
 
-__all__ = ["PROG", "main", "run_plant", "write"]
+__all__ = ["PROG", "main", "render", "run_plant", "write"]
 
 PROG = "hps-gym evaluate --model half_truck"
 DEFAULT_OUT = "evaluation-report/half_truck"
@@ -96,6 +96,17 @@ def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall
     path = out / "evaluation.md"
     write_atomic(path, report.markdown(report.parse_csv(summary), report.parse_csv(comps),
                                        json.loads(json.dumps(meta))))
+    return path
+
+
+def render(out: str | Path) -> Path:
+    """Regenerate ``evaluation.md`` of a report folder from its ``summary.csv``,
+    ``comparisons.csv`` and ``run.json`` (no rollout); returns its path."""
+    out = Path(out)
+    path = out / "evaluation.md"
+    write_atomic(path, report.markdown(report.read_csv(out / "summary.csv"),
+                                       report.read_csv(out / "comparisons.csv"),
+                                       json.loads((out / "run.json").read_text())))
     return path
 
 

@@ -20,7 +20,7 @@ from typing import Any
 from hps_gym.analysis.phrases import FAMILY_LABELS, fmt, md_table, num
 from hps_gym.analysis.suite import FAMILIES
 
-__all__ = ["TEXT_COLUMNS", "markdown", "parse_csv", "read_csv"]
+__all__ = ["TEXT_COLUMNS", "headline", "markdown", "parse_csv", "read_csv"]
 
 Row = Mapping[str, Any]
 TEXT_COLUMNS = frozenset({"controller", "label", "plant", "family", "withheld", "versus",
@@ -53,7 +53,9 @@ def _est(r: Row, col: str) -> tuple[float, float, float]:
 
 
 def _diff(r: Row) -> str:
-    unit = "" if r["unit"] == "% points" else " %"
+    if not math.isfinite(r["difference"]):
+        return f"n/a ({r['verdict']}; see the families)"
+    unit = " points" if r["unit"] == "% points" else " %"
     return f"{fmt(_est(r, 'difference'))}{unit} (n = {int(r['n'])}, {r['verdict']})"
 
 
@@ -120,7 +122,7 @@ def _best_line(summary: Sequence[Row], comparisons: Sequence[Row], plant: str, f
              and r["controller"] == top["controller"] and r["versus"] == best_law
              and r["metric"] == "objective"]
         if c:
-            text += f"; against the best law: {_diff(c[0])} points"
+            text += f"; against the best law: {_diff(c[0])}"
     return text + "."
 
 
@@ -137,14 +139,29 @@ def _preview_lines(comparisons: Sequence[Row], plant: str, key: str, base: str,
     return out
 
 
-def _headline(comparisons: Sequence[Row], plant: str, key: str, base: str) -> str:
+def _feed_forward(run: Mapping[str, Any], plant: str) -> str:
+    """What the tuned feed-forward does, from its gain's sign."""
+    g = run["tuning"][plant]["preview"]["gains"]
+    if g["gain"] == 0.0:
+        return "the tuning chose no feed-forward (gain 0: the preview law is the base law)"
+    what = "closes (stiffens)" if g["gain"] < 0 else "opens (softens)"
+    return (f"the tuned feed-forward {what} the rear valve (gain {g['gain']:+.3g}, look-ahead "
+            f"{g['lookahead']:g} s) when the front strut has just moved fast where the rear "
+            "axle is about to be")
+
+
+def headline(comparisons: Sequence[Row], run: Mapping[str, Any], plant: str) -> str:
+    """One plant's finding: what the wheelbase preview buys the rear axle on the evaluation
+    suite (``all``) against the same law without it, from ``comparisons.csv``."""
+    key, base = run["preview"][plant]
     by = {r["metric"]: r for r in comparisons if r["plant"] == plant and r["family"] == "all"
           and r["controller"] == key and r["versus"] == base}
-    wk, ro, obj = by["aw_rms_rear"], by["rear_objective"], by["objective"]
-    return (f"**What the wheelbase preview buys the rear axle ({plant} plant, evaluation "
-            f"suite, against the same law without it)**: rear body-point Wk RMS "
-            f"{_diff(wk)}; the rear axle's objective {_diff(ro)} points; the whole truck's "
-            f"objective {_diff(obj)} points.")
+    wk, tire, ro, obj = (by[m] for m in ("aw_rms_rear", "dlc_rear", "rear_objective",
+                                         "objective"))
+    return (f"**{plant} plant**: {_feed_forward(run, plant)}. Against "
+            f"{run['labels'][plant][base]} without it, on the evaluation suite: rear "
+            f"body-point Wk RMS {_diff(wk)}, rear dynamic tire load {_diff(tire)}, the rear "
+            f"axle's objective {_diff(ro)}; the whole truck's objective {_diff(obj)}.")
 
 
 def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[str, Any]
@@ -199,7 +216,8 @@ def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[st
     ]
     for plant in plants:
         key, base = run["preview"][plant]
-        out += [f"## {plant} plant", "", _headline(comparisons, plant, key, base), "",
+        out += [f"## {plant} plant", "", "What the wheelbase preview buys the rear axle: "
+                + headline(comparisons, run, plant), "",
                 "### Wheelbase preview against the same law without it", "",
                 f"{run['labels'][plant][key]} against {run['labels'][plant][base]}, paired "
                 "differences (objectives in % points, higher is better; the others in % of "

@@ -25,9 +25,11 @@ from hps_gym.analysis import statistics as st
 from hps_gym.analysis import summary as qs
 from hps_gym.analysis.findings import comparisons as qc_comparisons
 from hps_gym.analysis.phrases import verdict
+from hps_gym.analysis.suite import FAMILIES
 
 __all__ = ["COMPARISON_COLUMNS", "EXTRA_COLUMNS", "PREVIEW_METRICS", "SUMMARY_COLUMNS",
-           "comparison_rows", "rear_objective_pair", "summary_rows"]
+           "WITHHELD", "apply_sign_rule", "comparison_rows", "rear_objective_pair",
+           "summary_rows"]
 
 Row = Mapping[str, Any]
 REFERENCE = qs.REFERENCE
@@ -103,6 +105,28 @@ def preview_difference(rows: Sequence[Row], a: str, b: str, metric: str,
     return st.change(rows, a, metric, "ratio", b, cases)
 
 
+WITHHELD = "withheld: the sign differs between the families"
+"""The verdict of an ``all`` change whose family means have different signs."""
+
+
+def apply_sign_rule(comparisons: list[dict[str, Any]]) -> None:
+    """The summary's sign rule on ``comparisons.csv``: an ``all`` row of a % change (unit
+    ``%``) whose evaluation families' mean changes have different signs gets no value
+    (averaging +80 % and -15 % would hide both) and the verdict :data:`WITHHELD`. The
+    objectives (unit ``% points``) are the declared scores and are always reported."""
+    fam = {(r["plant"], r["controller"], r["versus"], r["metric"], r["family"]): r
+           for r in comparisons}
+    for r in comparisons:
+        if r["family"] != "all" or r["unit"] != "%":
+            continue
+        signs = {math.copysign(1.0, x["difference"]) for f in FAMILIES
+                 if (x := fam.get((r["plant"], r["controller"], r["versus"], r["metric"], f)))
+                 and math.isfinite(x["difference"]) and x["difference"] != 0.0}
+        if len(signs) > 1:
+            r["difference"] = r["difference_lo"] = r["difference_hi"] = math.nan
+            r["verdict"] = WITHHELD
+
+
 def comparison_rows(rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
                     preview: Mapping[str, tuple[str, str]]) -> list[dict[str, Any]]:
     """The rows of ``comparisons.csv`` (:data:`COMPARISON_COLUMNS`).
@@ -126,9 +150,5 @@ def comparison_rows(rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
                             "metric": metric, "unit": unit, "difference": d.mean,
                             "difference_lo": d.low, "difference_hi": d.high, "n": d.n,
                             "verdict": word})
+    apply_sign_rule(out)
     return out
-
-
-def finite(v: Any) -> bool:
-    """True for a finite float."""
-    return isinstance(v, float) and math.isfinite(v)
