@@ -1,0 +1,178 @@
+"""The half-truck section of the benchmark (``hps-gym evaluate --model half_truck``).
+
+Fast checks of what the report rests on: the tuning sees only training (and, for the best
+law, validation) roads; the replay behind the metrics is the env's trajectory; the paired
+comparisons' verdicts follow the metric's direction; the committed report is generated
+from its committed CSV files; the CLI names the valid models.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hps_gym.analysis import suite
+from hps_gym.analysis.half_truck import report, scenarios, tables
+from hps_gym.analysis.half_truck import rollout as ht_rollout
+from hps_gym.analysis.half_truck import tuning as ht_tuning
+from hps_gym.analysis.rollout import Policy
+from hps_gym.analysis.suite import road_shape
+
+ROOT = Path(__file__).resolve().parents[1]
+COMMITTED = ROOT / "docs" / "evaluation" / "half_truck"
+
+
+def _shapes(scen):
+    return {road_shape(s.road) for s in scen}
+
+
+def test_training_roads_are_none_of_the_validation_evaluation_or_heldout_roads():
+    train = scenarios.training()
+    reported = _shapes(scenarios.evaluation()) | _shapes(scenarios.heldout())
+    assert len(train) == 56 and not _shapes(train) & reported
+    assert not _shapes(train) & _shapes(scenarios.validation())
+    assert not _shapes(scenarios.validation()) & reported
+    iso = [s.road["seed"] for s in train if s.road["type"] == "iso8608"]
+    assert iso and max(iso) < suite.TRAINING_SEED_LIMIT
+    # every road has a speed, so the rear axle meets it a wheelbase later
+    for s in [*train, *scenarios.evaluation(1), *scenarios.heldout(1)]:
+        assert s.road.get("speed", 0.0) > 0.0, s
+
+
+def test_as_truck_merges_the_front_and_rear_scenarios_of_one_road():
+    qc = suite.evaluation_suite(seeds=1)
+    ht = scenarios.as_truck(qc)
+    assert len(ht) == len(qc) // 2  # front and rear of each road and load are one episode
+    assert {s.axle for s in ht} == {scenarios.AXLE}
+    sine = next(s for s in ht if s.family == "sine")
+    assert sine.road["speed"] == scenarios.SINE_SPEED
+
+
+def test_tuning_runs_only_on_training_and_validation_roads(monkeypatch):
+    train, val = _shapes(scenarios.training()), _shapes(scenarios.validation())
+    seen: list[set] = []
+
+    def fake_run(policies, scen, plant, progress=True, replay=True):
+        seen.append(_shapes(scen))
+        out = []
+        for p in policies:
+            p.make(ht_rollout.env_config(plant, scen[0].load, scen[0].duration))
+            out += [{"controller": p.key, "case": s.case, "seed": s.seed,
+                     "return": -1000.0 + (0.0 if p.label == "passive" else 100.0),
+                     **{f"return_{t}": -1.0 for t in ht_rollout.TERMS}} for s in scen]
+        return out
+
+    monkeypatch.setattr(ht_tuning, "run", fake_run)
+    record = ht_tuning.tune_plant("paper", laws=("skyhook_continuous",))
+    assert seen and all(s <= train or s <= val for s in seen)
+    assert any(s <= val for s in seen) and any(s <= train for s in seen)
+    assert record["training"]["fingerprint"] == suite.suite_fingerprint(scenarios.training())
+    assert record["best_law"] == "skyhook_continuous"
+    assert set(record["preview"]["gains"]) == {"gain", "lookahead"}
+
+
+def test_replay_reproduces_the_env_trajectory():
+    """The 1 kHz replay of recorded commands follows the env's states (as the quarter
+    car's, ``tests/test_analysis.py``: deflections, tire forces, pitch at every step)."""
+    from hps_gym.half_truck.env import HPSHalfTruckEnv
+
+    env = HPSHalfTruckEnv(plant="field", load="empty", duration=1.5)
+    env.reset(seed=0, options={"road": {"type": "half_sine", "height": 0.065, "length": 0.64,
+                                        "speed": 5.0, "start": 1.0}})
+    acts = np.random.default_rng(0).uniform(-1.0, 1.0, (env.config.n_steps, 2))
+    keys = ("deflection_front", "deflection_rear", "tire_force_front", "tire_force_rear",
+            "pitch")
+    rec: dict[str, list[float]] = {k: [] for k in keys}
+    for a in acts:
+        *_, info = env.step(a)
+        for k in keys:
+            rec[k].append(info[k])
+    sim = ht_rollout.replay(env, [env.road], acts[None])
+    nsub = env.config.substeps
+    for k in keys:
+        v = np.asarray(rec[k])
+        assert np.max(np.abs(sim[k][0, nsub::nsub] - v)) < 1e-9 * np.max(np.abs(v)), k
+
+
+def _rows():
+    """Passive, a base law and its preview variant on two families x 3 seeds: the preview
+    variant has 10 % less rear Wk RMS and the same everything else."""
+    rows = []
+    for fam in ("bump", "iso"):
+        for seed in range(3):
+            for ctrl, f in (("passive", 1.0), ("base", 0.8), ("base_wheelbase_preview", 0.8)):
+                wk_rear = f * (1.0 + 0.1 * seed) * (0.9 if ctrl.endswith("preview") else 1.0)
+                r = {"controller": ctrl, "label": ctrl, "plant": "paper", "family": fam,
+                     "case": f"{fam} road", "seed": seed, "return": -1000.0 * f,
+                     "aw_rms": f, "vdv": f, "dlc": f, "travel_peak": f, "stops": 0.0,
+                     "lift_off": 0.0, "valve_activity": 0.0, "aw_rms_100hz": f,
+                     "pitch_acc_rms": f, "aw_rms_front": f, "aw_rms_rear": wk_rear,
+                     "dlc_front": f, "dlc_rear": f, "travel_peak_rear": f}
+                for t in ht_rollout.TERMS:
+                    r[f"return_{t}"] = -100.0 * f
+                rows.append(r)
+    return rows
+
+
+def test_preview_comparison_is_paired_and_its_verdict_follows_the_metric():
+    rows = _rows()
+    pols = {"paper": [Policy("passive", "p", lambda c: None),
+                      Policy("base", "b", lambda c: None, best=True),
+                      Policy("base_wheelbase_preview", "w", lambda c: None)]}
+    comp = tables.comparison_rows(rows, pols, {"paper": ("base_wheelbase_preview", "base")})
+    rear = {r["family"]: r for r in comp if r["metric"] == "aw_rms_rear"}
+    assert set(rear) == {"bump", "iso", "all"}
+    for r in rear.values():
+        assert r["difference"] == pytest.approx(-10.0) and r["verdict"] == "better"
+    obj = [r for r in comp if r["metric"] == "objective" and r["versus"] == "base"
+           and r["controller"] == "base_wheelbase_preview"]
+    assert obj and all(r["difference"] == pytest.approx(0.0) for r in obj)
+    summary = {(r["controller"], r["family"]): r for r in tables.summary_rows(rows)}
+    assert summary[("base", "all")]["objective"] == pytest.approx(20.0)
+    assert summary[("base", "all")]["rear_objective"] == pytest.approx(20.0)
+    assert summary[("passive", "bump")]["wk_rear_change"] == pytest.approx(0.0)
+    assert set(tables.SUMMARY_COLUMNS) <= set(summary[("base", "all")])
+
+
+def test_committed_report_is_generated_from_its_csv_files():
+    summary = report.read_csv(COMMITTED / "summary.csv")
+    comps = report.read_csv(COMMITTED / "comparisons.csv")
+    run = json.loads((COMMITTED / "run.json").read_text())
+    assert report.markdown(summary, comps, run) == (COMMITTED / "evaluation.md").read_text()
+    header = (COMMITTED / "summary.csv").read_text().splitlines()[0].split(",")
+    assert header == list(tables.SUMMARY_COLUMNS)
+    assert {r["plant"] for r in summary} == {"paper", "field"}
+    for plant in ("paper", "field"):
+        rear = [r for r in comps if r["plant"] == plant and r["family"] == "all"
+                and r["metric"] == "aw_rms_rear"]
+        assert len(rear) == 1 and rear[0]["n"] >= 2 and math.isfinite(rear[0]["difference_lo"])
+
+
+def test_environment_doc_quotes_the_committed_findings():
+    comps = report.read_csv(COMMITTED / "comparisons.csv")
+    run = json.loads((COMMITTED / "run.json").read_text())
+    doc = (ROOT / "docs" / "environment.md").read_text()
+    assert run["command"] in doc
+    for plant in ("paper", "field"):
+        assert report.headline(comps, run, plant) in doc, plant
+
+
+def test_cli_rejects_an_unknown_model_naming_the_valid_ones():
+    from hps_gym.analysis import main_job
+
+    with pytest.raises(SystemExit) as err:
+        main_job.main(["--model", "full_truck"])
+    assert "full_truck" in str(err.value)
+    assert "quarter_car" in str(err.value) and "half_truck" in str(err.value)
+
+
+def test_half_truck_job_rejects_an_unknown_plant():
+    from hps_gym.analysis.half_truck import job
+
+    with pytest.raises(SystemExit) as err:
+        job.main(["--plants", "moon", "--out", "unused"])
+    assert "moon" in str(err.value) and "paper" in str(err.value)
