@@ -152,6 +152,38 @@ def test_committed_report_is_generated_from_its_csv_files():
         assert len(rear) == 1 and rear[0]["n"] >= 2 and math.isfinite(rear[0]["difference_lo"])
 
 
+def test_committed_rows_match_a_fresh_run_of_one_family():
+    """The bump family of the paper plant rerun with the committed tuning records (passive,
+    the best law, its preview variant): a family's rows depend only on its own episodes,
+    so they equal the committed ones (tolerances as tests/test_committed_evaluation.py)."""
+    from hps_gym.analysis.half_truck import policies
+
+    run = json.loads((COMMITTED / "run.json").read_text())
+    key, base = run["preview"]["paper"]
+    pols = [p for p in policies.policies(run["tuning"]["paper"])
+            if p.key in ("passive", base, key)]
+    scen = [s for s in scenarios.evaluation(run["seeds"]) if s.family == "bump"]
+    rows = ht_rollout.run(pols, scen, "paper", progress=False)
+    fresh = {r["controller"]: r for r in tables.summary_rows(rows)}
+    committed = {r["controller"]: r for r in report.read_csv(COMMITTED / "summary.csv")
+                 if r["plant"] == "paper" and r["family"] == "bump"}
+    for ctrl, r in fresh.items():
+        for col in tables.SUMMARY_COLUMNS:
+            want = committed[ctrl][col]
+            if isinstance(want, float) and math.isfinite(want):
+                tol = 0.01 if col.startswith(("objective", "rear_objective")) else \
+                    1e-4 * max(1.0, abs(want))
+                assert r[col] == pytest.approx(want, abs=tol), (ctrl, col)
+    comps = tables.comparison_rows(rows, {"paper": pols}, {"paper": (key, base)})
+    old = {(r["controller"], r["versus"], r["metric"]): r
+           for r in report.read_csv(COMMITTED / "comparisons.csv")
+           if r["plant"] == "paper" and r["family"] == "bump"}
+    for r in comps:
+        want = old[(r["controller"], r["versus"], r["metric"])]
+        assert r["difference"] == pytest.approx(want["difference"], abs=0.01)
+        assert r["verdict"] == want["verdict"]
+
+
 def test_environment_doc_quotes_the_committed_findings():
     comps = report.read_csv(COMMITTED / "comparisons.csv")
     run = json.loads((COMMITTED / "run.json").read_text())
