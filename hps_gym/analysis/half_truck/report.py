@@ -158,10 +158,15 @@ def headline(comparisons: Sequence[Row], run: Mapping[str, Any], plant: str) -> 
           and r["controller"] == key and r["versus"] == base}
     wk, tire, ro, obj = (by[m] for m in ("aw_rms_rear", "dlc_rear", "rear_objective",
                                          "objective"))
+    fams = {r["family"]: r["verdict"] for r in comparisons if r["plant"] == plant
+            and r["controller"] == key and r["versus"] == base and r["metric"] == "objective"
+            and r["family"] != "all"}
+    per = ", ".join(f"{f} {fams[f]}" for f in (*FAMILIES, "heldout") if f in fams)
     return (f"**{plant} plant**: {_feed_forward(run, plant)}. Against "
             f"{run['labels'][plant][base]} without it, on the evaluation suite: rear "
             f"body-point Wk RMS {_diff(wk)}, rear dynamic tire load {_diff(tire)}, the rear "
-            f"axle's objective {_diff(ro)}; the whole truck's objective {_diff(obj)}.")
+            f"axle's objective {_diff(ro)}; the whole truck's objective {_diff(obj)}; per "
+            f"family, the whole truck's objective is {per}.")
 
 
 def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[str, Any]
