@@ -31,14 +31,18 @@ def test_every_recipe_run_is_on_the_page():
     assert all(f"### `{name}`" in page for name in names)
 
 
+def _run(k: int):
+    runs = _runs()
+    if k >= len(runs):
+        pytest.skip("this recipe has no committed run")
+    return runs[k]
+
+
 @pytest.mark.parametrize("run", range(2))
 def test_shipped_agent_is_the_recorded_pick(run):
     from agents import load_pretrained
 
-    runs = _runs()
-    if run >= len(runs):
-        pytest.skip("this recipe has no committed run")
-    name, records, _ = runs[run]
+    name, records, _ = _run(run)
     summary = yaml.safe_load((records / "summary.yml").read_text())
     policy = load_pretrained(name)
     assert policy.meta["training"]["best_round"] == summary["best_round"]
@@ -57,10 +61,7 @@ def test_shipped_agent_describes_what_it_was_trained_on(run):
     from agents.distill.config import load_recipe
     from agents.distill.run import trained_on
 
-    runs = _runs()
-    if run >= len(runs):
-        pytest.skip("this recipe has no committed run")
-    name, _, recipe = runs[run]
+    name, _, recipe = _run(run)
     policy = load_pretrained(name)
     d = describe(policy.env_kwargs, policy.meta, policy.frame_stack)
     assert d.plants == ("paper", "field") and d.trained_payloads

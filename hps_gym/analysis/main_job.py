@@ -25,6 +25,7 @@ from typing import Any
 
 from hps_gym.analysis import rollout, suite
 from hps_gym.analysis.candidates import CandidateError, load_candidate
+from hps_gym.analysis.processes import job_count, map_plants
 from hps_gym.analysis.rollout import Policy
 
 __all__ = ["MODELS", "JobResult", "agent_policy", "classical_policies", "evaluate", "main",
@@ -185,14 +186,6 @@ def _run_plant(plant: str) -> tuple[str, list[dict[str, Any]], float, float]:
     return plant, rows, time.perf_counter() - t0, time.process_time() - c0
 
 
-def default_jobs(n_plants: int) -> int:
-    """Worker processes of the main job: one per plant, at most one per CPU."""
-    import os
-
-    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return max(1, min(n_plants, cpus or 1))
-
-
 @dataclass(frozen=True)
 class JobResult:
     """The rollouts of a main job: every episode row (sweep rows included), per plant its
@@ -220,23 +213,17 @@ def run_job(policies: Callable[[str], Sequence[Policy]], plants: Sequence[str] |
         n_threads: Threads of each vector env.
         progress: Progress lines on stderr.
         frontier: Run the fixed-opening sweep (the frontier gains need it).
-        jobs: Worker processes, one plant each (None: :func:`default_jobs`; 1 runs
-            everything in this process). Workers are forked, so ``policies`` need
+        jobs: Worker processes, one plant each (None: one per plant, at most one per
+            CPU; 1 runs everything in this process). Workers are forked, so ``policies`` need
             not be picklable.
     """
-    import multiprocessing
-
     plants = list(plants or rollout.plants())
-    jobs = default_jobs(len(plants)) if jobs is None else max(1, min(int(jobs), len(plants)))
+    jobs = job_count(len(plants), jobs)
     _JOB.clear()
     _JOB.update(policies=policies, quick=quick, seeds=seeds, families=tuple(families),
                 n_threads=n_threads, progress=progress, frontier=frontier)
     t0 = time.perf_counter()
-    if jobs > 1 and "fork" in multiprocessing.get_all_start_methods():
-        with multiprocessing.get_context("fork").Pool(jobs) as pool:
-            results = pool.map(_run_plant, plants, chunksize=1)
-    else:
-        results = [_run_plant(p) for p in plants]
+    results = map_plants(_run_plant, plants, jobs)
     return JobResult([r for _, rr, _, _ in results for r in rr],
                      {p: (t, c) for p, _, t, c in results}, time.perf_counter() - t0, jobs)
 

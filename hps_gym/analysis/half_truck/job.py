@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
 from collections.abc import Sequence
@@ -25,6 +24,7 @@ from hps_gym.analysis import suite
 from hps_gym.analysis.half_truck import policies as pol
 from hps_gym.analysis.half_truck import report, scenarios, tables, tuning
 from hps_gym.analysis.half_truck.rollout import run
+from hps_gym.analysis.processes import job_count, map_plants
 from hps_gym.analysis.report import csv_text
 from hps_gym.files import write_atomic
 
@@ -56,12 +56,6 @@ def run_plant(args: tuple[str, int, bool]) -> dict[str, Any]:
     return {"plant": plant, "record": record, "rows": rows,
             "policies": [(p.key, p.label, p.best) for p in pols],
             "times": (time.perf_counter() - t0, time.process_time() - c0)}
-
-
-def _jobs(n_plants: int, jobs: int | None) -> int:
-    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    default = max(1, min(n_plants, cpus or 1))
-    return default if jobs is None else max(1, min(int(jobs), n_plants))
 
 
 def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall_time: float,
@@ -134,8 +128,6 @@ def _parse(argv: Sequence[str]) -> argparse.Namespace:
 
 def main(argv: Sequence[str] | None = None, command: str | None = None) -> int:
     """Run the half-truck job and write its report; prints the report's path."""
-    import multiprocessing
-
     argv = list(sys.argv[1:] if argv is None else argv)
     args = _parse(argv)
     valid = qc_rollout.plants()
@@ -145,14 +137,10 @@ def main(argv: Sequence[str] | None = None, command: str | None = None) -> int:
     if bad or not plants:
         raise SystemExit(f"{PROG}: unknown plant(s) {bad or [args.plants]}; valid: "
                          f"{list(valid)}")
-    jobs = _jobs(len(plants), args.jobs)
+    jobs = job_count(len(plants), args.jobs)
     work = [(p, args.seeds, args.quiet) for p in plants]
     t0 = time.perf_counter()
-    if jobs > 1 and "fork" in multiprocessing.get_all_start_methods():
-        with multiprocessing.get_context("fork").Pool(jobs) as pool:
-            results = pool.map(run_plant, work, chunksize=1)
-    else:
-        results = [run_plant(w) for w in work]
+    results = map_plants(run_plant, work, jobs)
     path = write(args.out, results, command or " ".join([PROG, *argv]),
                  time.perf_counter() - t0, jobs, args.seeds)
     print(f"Report: {Path(path).resolve()}")
