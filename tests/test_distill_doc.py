@@ -38,7 +38,7 @@ def _run(k: int):
     return runs[k]
 
 
-@pytest.mark.parametrize("run", range(2))
+@pytest.mark.parametrize("run", range(3))
 def test_shipped_agent_is_the_recorded_pick(run):
     from agents import load_pretrained
 
@@ -53,7 +53,7 @@ def test_shipped_agent_is_the_recorded_pick(run):
     assert policy.env_kwargs == config["env_kwargs"]
 
 
-@pytest.mark.parametrize("run", range(2))
+@pytest.mark.parametrize("run", range(3))
 def test_shipped_agent_describes_what_it_was_trained_on(run):
     """The evaluation's `knows` column and its held-out caveat read this description."""
     from agents import load_pretrained
@@ -65,5 +65,9 @@ def test_shipped_agent_describes_what_it_was_trained_on(run):
     policy = load_pretrained(name)
     d = describe(policy.env_kwargs, policy.meta, policy.frame_stack)
     assert d.plants == ("paper", "field") and d.trained_payloads
-    assert "history of 4 steps" in d.observes and "paper and field" in d.trained_on
+    cfg = load_recipe(recipe)
+    assert (f"history of {cfg.frame_stack} steps" in d.observes) == (cfg.frame_stack > 1)
+    assert d.observes.startswith("full state" if cfg.env_kwargs["observation"] == "full"
+                                 else "sensors")
+    assert "paper and field" in d.trained_on
     assert policy.meta["trained_on"] == trained_on(load_recipe(recipe))

@@ -26,8 +26,12 @@ __all__ = ["render", "main"]
 ROOT = Path(__file__).resolve().parents[2]
 RUNS: tuple[tuple[str, str, str], ...] = (
     ("distill-preview", "mpc-preview", "distill/mpc_preview"),
-    ("distill-preview-v2", "mpc-preview-v2", "distill/mpc_preview_v2"))
+    ("distill-preview-v2", "mpc-preview-v2", "distill/mpc_preview_v2"),
+    ("distill-full", "mpc-full", "distill/mpc_full"))
 """(shipped agent, records folder under ``docs/agents/distill``, recipe) of each run."""
+DIAGNOSTIC = frozenset({"distill-full"})
+"""Runs whose student reads what a truck cannot measure (the full state): they show what
+the sensors cost and take no part in the pick between the recipes."""
 RECORDS = ROOT / "docs" / "agents" / "distill" / RUNS[0][1]
 EVALUATION = ROOT / "docs" / "evaluation"
 NAME = RUNS[0][0]
@@ -224,23 +228,31 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
 
 def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
     """The recipes' picked rounds side by side on validation (the pick between them)."""
-    if len(runs) < 2:
+    if len(runs) < 2 or all(n in DIAGNOSTIC for n, _, _ in runs):
         return []
     best = {name: yaml.safe_load((rec / "summary.yml").read_text())["best"]
             for name, rec, _ in runs}
+    sensors = [n for n in best if n not in DIAGNOSTIC]
     plants = [k[len("val_objective_"):] for k in next(iter(best.values()))
               if k.startswith("val_objective_")]
     lines = ["## Between the recipes", "",
              "Each recipe's picked round on the same validation episodes (mean validation "
-             "objective):", "", "| agent | labels | " + " | ".join(plants) + " | mean |",
-             "|---|---|" + "---|" * (len(plants) + 1)]
+             "objective):", "", "| agent | student reads | labels | " + " | ".join(plants)
+             + " | mean |", "|---|---|---|" + "---|" * (len(plants) + 1)]
     for name, b in best.items():
-        lines.append(f"| `{name}` | {int(b['labels']):,} | "
+        reads = "the full state" if name in DIAGNOSTIC else "sensors"
+        lines.append(f"| `{name}` | {reads} | {int(b['labels']):,} | "
                      + " | ".join(f"{float(b[f'val_objective_{p}']):+.2f}" for p in plants)
                      + f" | {float(b['val_objective']):+.2f} |")
-    pick = max(best, key=lambda n: float(best[n]["val_objective"]))
-    return [*lines, "", f"The validation pick between the recipes is `{pick}`; both are "
-            "shipped and evaluated below.", ""]
+    pick = max(sensors, key=lambda n: float(best[n]["val_objective"]))
+    lines += ["", f"The validation pick between the sensor recipes is `{pick}`; every recipe "
+              "is shipped and evaluated below."]
+    for name in best.keys() & DIAGNOSTIC:
+        gap = float(best[name]["val_objective"]) - float(best[pick]["val_objective"])
+        lines.append(f"`{name}` reads the plant's full state, which a truck does not "
+                     f"measure: {gap:+.2f} points on validation against `{pick}`, what the "
+                     "sensors cost this student.")
+    return [*lines, ""]
 
 
 def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str | None = None,
@@ -259,10 +271,12 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
         "",
         f"{', '.join(loads)}: small MLPs "
         "that imitate the fast MPC (`hps_gym.optimal.MPC(solver=\"sqp\")`). The MPC needs "
-        "the plant's full state, a model and milliseconds a step. The student needs only what "
-        "a truck can measure, and its step takes microseconds. Each was made by DAgger (Ross "
-        "et al., 2011): roll out the current student, label every state it visits with the "
-        "MPC, aggregate, refit.",
+        "the plant's full state, a model and milliseconds a step. A sensor student needs "
+        "only what a truck can measure, and its step takes microseconds. Each was made by "
+        "DAgger (Ross et al., 2011): roll out the current student, label every state it "
+        "visits with the MPC, aggregate, refit." + "".join(
+            f" `{n}` reads the plant's full state instead, to show what the sensors cost."
+            for n, _, _ in runs if n in DIAGNOSTIC),
         "",
         "This page: `python -m agents.distill.report`.",
         "",

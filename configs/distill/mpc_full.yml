@@ -1,0 +1,27 @@
+# DAgger distillation of the fast preview MPC into a full-state student (docs/distillation.md):
+# what the sensors cost. As distill/mpc_preview_v2 (teacher, roads with the stratified sines,
+# rounds, mixing, net), but the student observes the plant's state (observation="full": the
+# env's full-state vector) with the strut pressure and the same road preview, and no history.
+#   hps-gym distill --config distill/mpc_full --out runs/distill-full
+HPSQuarterCar-v0:
+  teacher: {horizon: 20, preview: true, solver: sqp, iterations: 3}
+  env_kwargs:
+    observation: full
+    strut_pressure: true
+    preview: [0.0, 0.05, 0.1, 0.15, 0.2]
+  frame_stack: 1
+  plants: [paper, field]
+  rounds: 4
+  beta: [1.0, 0.5, 0.25, 0.0]
+  n_default: 3
+  n_iso: 2
+  n_sine: 6
+  road_seed: 20240
+  payload_fraction: 0.33
+  duration: 10.0
+  net_arch: [128, 128]
+  fit: {epochs: 30, batch_size: 512, learning_rate: 0.001, weight_decay: 0.0,
+        validation_fraction: 0.1}
+  seed: 0
+  workers: 2
+  validation_seeds: 2
