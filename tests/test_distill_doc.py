@@ -71,3 +71,11 @@ def test_shipped_agent_describes_what_it_was_trained_on(run):
                                  else "sensors")
     assert "paper and field" in d.trained_on
     assert policy.meta["trained_on"] == trained_on(load_recipe(recipe))
+
+
+def test_the_main_job_evaluates_the_sensor_students_only():
+    from agents.distill.report import DIAGNOSTIC, RUNS
+    from hps_gym.analysis.main_job import DEFAULT_AGENTS
+
+    for name, _, _ in RUNS:
+        assert (name in DEFAULT_AGENTS) == (name not in DIAGNOSTIC), name

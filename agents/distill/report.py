@@ -245,8 +245,9 @@ def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
                      + " | ".join(f"{float(b[f'val_objective_{p}']):+.2f}" for p in plants)
                      + f" | {float(b['val_objective']):+.2f} |")
     pick = max(sensors, key=lambda n: float(best[n]["val_objective"]))
-    lines += ["", f"The validation pick between the sensor recipes is `{pick}`; every recipe "
-              "is shipped and evaluated below."]
+    lines += ["", f"The validation pick between the sensor recipes is `{pick}`. Every recipe "
+              "is shipped; `hps-gym evaluate` runs the sensor students (its default agents), "
+              "the ceiling study every one."]
     for name in best.keys() & DIAGNOSTIC:
         gap = float(best[name]["val_objective"]) - float(best[pick]["val_objective"])
         lines.append(f"`{name}` reads the plant's full state, which a truck does not "

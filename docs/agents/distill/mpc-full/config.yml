@@ -1,0 +1,43 @@
+teacher:
+  horizon: 20
+  preview: true
+  solver: sqp
+  iterations: 3
+  compiled: true
+env_kwargs:
+  observation: full
+  strut_pressure: true
+  preview:
+  - 0.0
+  - 0.05
+  - 0.1
+  - 0.15
+  - 0.2
+frame_stack: 1
+plants:
+- paper
+- field
+rounds: 4
+beta:
+- 1.0
+- 0.5
+- 0.25
+- 0.0
+n_default: 3
+n_iso: 2
+n_sine: 6
+road_seed: 20240
+payload_fraction: 0.33
+duration: 10.0
+net_arch:
+- 128
+- 128
+fit:
+  epochs: 30
+  batch_size: 512
+  learning_rate: 0.001
+  weight_decay: 0.0
+  validation_fraction: 0.1
+seed: 0
+workers: 2
+validation_seeds: 2
