@@ -209,16 +209,14 @@ class GaussNewtonSQP:
         if self.fused:
             try:
                 out = self.function(x0, xs.T, us, a_prev, road, inv, theta)
+                us_new, xs_new = np.asarray(out[0]).ravel(), np.asarray(out[1]).T
+                ok = bool(np.all(np.isfinite(us_new)) and np.all(np.isfinite(xs_new)))
             except RuntimeError:  # a QP failed inside the step
-                return SQPStep(actions=us, states=xs, model_return=float("nan"),
-                               qp_success=False, wall_time=time.perf_counter() - t0)
-            us_new = np.asarray(out[0]).ravel()
-            xs_new = np.asarray(out[1]).T
-            if not (np.all(np.isfinite(us_new)) and np.all(np.isfinite(xs_new))):
-                return SQPStep(actions=us, states=xs, model_return=float("nan"),
-                               qp_success=False, wall_time=time.perf_counter() - t0)
+                ok = False
+            if not ok:  # hand back the plan it was given
+                us_new, xs_new, out = us, xs, (None, None, float("nan"))
             return SQPStep(actions=us_new, states=xs_new, model_return=float(out[2]),
-                           qp_success=True, wall_time=time.perf_counter() - t0)
+                           qp_success=ok, wall_time=time.perf_counter() - t0)
         ok, value = True, float("nan")
         for _ in range(self.iterations):
             data = [np.asarray(o) for o in self.function(xs.T, us, a_prev, road, inv, theta)]
