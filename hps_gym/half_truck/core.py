@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -105,6 +106,32 @@ def _observe(idx, integrate, sig, vest, lamv, dt, hist, step, t, delay, kinds, r
                 obs[r, c] = bounds[c]
             elif obs[r, c] < -bounds[c]:
                 obs[r, c] = -bounds[c]
+
+
+@dataclass(frozen=True)
+class HalfTruckPlantState:
+    """The truck's exact state after the last ``reset`` or ``step`` (copies, SI units).
+
+    Attributes:
+        time: Episode time [s].
+        step: Control steps since the reset.
+        state: (8,) bounce, pitch, front and rear axle [m, rad, m, m] and their rates
+            [m/s, rad/s, m/s, m/s] (:mod:`hps_gym.half_truck.physics`), from static
+            equilibrium.
+        orifice_area: (2,) the front and rear valve's actual area [m^2].
+        last_action: (2,) the last actions as played (clipped; 0 after a reset).
+        comfort_filter: State of the Wk filter of the seat acceleration (2 per section).
+        reward_scales: (3,) 1 / a_ref [s^2/m], 1 / F_ref of the front and the rear axle
+            [1/N]: the episode's reward normalisation.
+    """
+
+    time: float
+    step: int
+    state: np.ndarray
+    orifice_area: np.ndarray
+    last_action: np.ndarray
+    comfort_filter: np.ndarray
+    reward_scales: np.ndarray
 
 
 class HalfCore:
@@ -263,12 +290,70 @@ class HalfCore:
                  self.pressure, self.valve.a_center, self.valve.log_ratio, self.bounds, obs)
         return obs.astype(np.float32)
 
+    def plant_state(self, i: int) -> HalfTruckPlantState:
+        """Truck i's exact state now (copies)."""
+        return HalfTruckPlantState(
+            time=float(self.t[i]), step=int(self.step_count[i]), state=self.s[i].copy(),
+            orifice_area=self.area[i].copy(), last_action=2.0 * self.uprev[i] - 1.0,
+            comfort_filter=self.filt[i].copy(), reward_scales=self.scale[i].copy())
+
+    def tire_roads(self, i: int, times: Any) -> np.ndarray:
+        """(len(times), 4): the road truck i's front, then rear tire feels at ``times``
+        [s] (height [m], rate [m/s] each; :func:`hps_gym.half_truck.physics.tire_roads`)."""
+        t = np.ascontiguousarray(np.asarray(times, dtype=np.float64).reshape(-1))
+        out = np.empty((t.size, 4))
+        hphys.tire_roads(self.kinds, self.rps, self.prof, self.hp, int(i), t, out)
+        return out
+
+    def view(self, i: int) -> TruckView:
+        """Truck i as a full-state controller reads a single env (:class:`TruckView`)."""
+        return TruckView(self, i)
+
     def info(self, i: int) -> dict[str, Any]:
         """The step's ``info`` of truck i: every signal and result (floats, SI units)."""
         info = dict(zip(hphys.SIGNALS, self.sig[i].tolist()))
         info.update(zip(kernels.RESULTS, self.res[i].tolist()))
         info["time"] = float(self.t[i])
         return info
+
+
+class TruckView:
+    """One truck of a :class:`HalfCore` with the single env's full-state interface:
+    ``config``, ``road``, ``wheelbase_delay``, ``plant_state()``, ``tire_roads(times)``
+    and ``unwrapped`` (itself), so a controller written for HPSHalfTruck-v0 (e.g.
+    :class:`hps_gym.optimal.half_truck.HalfTruckMPC`) drives truck i of a batch.
+
+    Args:
+        core: The batch.
+        i: The truck's index.
+    """
+
+    def __init__(self, core: HalfCore, i: int) -> None:
+        self.core, self.i = core, int(i)
+        self.config = core.config
+
+    @property
+    def unwrapped(self) -> TruckView:
+        """Itself (as ``env.unwrapped``)."""
+        return self
+
+    @property
+    def road(self) -> Road | None:
+        """The truck's road of this episode."""
+        return self.core.roads[self.i]
+
+    @property
+    def wheelbase_delay(self) -> float:
+        """This episode's wheelbase time L / v [s]."""
+        return float(self.core.hp[self.i, hphys.DELAY])
+
+    def plant_state(self) -> HalfTruckPlantState:
+        """See :meth:`HalfCore.plant_state`."""
+        return self.core.plant_state(self.i)
+
+    def tire_roads(self, times: Any) -> np.ndarray:
+        """See :meth:`HalfCore.tire_roads`."""
+        return self.core.tire_roads(self.i, times)
 
 
 # _observe inlines the road kernels and the valve map: recompile it when they change.

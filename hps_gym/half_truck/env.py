@@ -40,10 +40,10 @@ from hps_gym.envs.road_dist import road_sampler
 from hps_gym.half_truck import kernels
 from hps_gym.half_truck import physics as hphys
 from hps_gym.half_truck.config import HalfTruckConfig
-from hps_gym.half_truck.core import HalfCore
+from hps_gym.half_truck.core import HalfCore, HalfTruckPlantState
 from hps_gym.valve import ValveMap
 
-__all__ = ["ENV_ID", "HPSHalfTruckEnv", "half_truck_spaces"]
+__all__ = ["ENV_ID", "HPSHalfTruckEnv", "HalfTruckPlantState", "half_truck_spaces"]
 
 ENV_ID = "HPSHalfTruck-v0"
 _INFO_SKIP = {"reward", "terminated", "truncated"}
@@ -97,6 +97,28 @@ class HPSHalfTruckEnv(gym.Env[np.ndarray, np.ndarray]):
     def wheelbase_delay(self) -> float:
         """This episode's wheelbase time L / v [s] (0 on a road without a speed)."""
         return float(self._core.hp[0, hphys.DELAY])
+
+    def plant_state(self) -> HalfTruckPlantState:
+        """The truck's exact state now (a copy): what a full-state controller reads.
+
+        Raises:
+            RuntimeError: before the first reset.
+        """
+        if self.road is None:
+            raise RuntimeError("plant_state() before reset()")
+        return self._core.plant_state(0)
+
+    def tire_roads(self, times: Any) -> np.ndarray:
+        """(len(times), 4): height [m] and rate [m/s] of the road the front tire, then the
+        rear tire feels at each of ``times`` [s] of this episode (the rear's a wheelbase
+        later, each enveloped by its own contact patch), as the RK4 steps evaluate it.
+
+        Raises:
+            RuntimeError: before the first reset.
+        """
+        if self.road is None:
+            raise RuntimeError("tire_roads() before reset()")
+        return self._core.tire_roads(0, times)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:

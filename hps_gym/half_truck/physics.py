@@ -114,6 +114,14 @@ def _roads(kinds, rps, prof, hp, i, t):
     return qf, dqf, qr, dqr
 
 
+@njit(cache=True)
+def tire_roads(kinds, rps, prof, hp, i, times, out):
+    """Write (q_f, dq_f, q_r, dq_r) the two tires of truck i feel at each of ``times`` [s]
+    into out (len(times), 4) [m, m/s]: what the RK4 steps evaluate."""
+    for m in range(times.shape[0]):
+        out[m, 0], out[m, 1], out[m, 2], out[m, 3] = _roads(kinds, rps, prof, hp, i, times[m])
+
+
 @njit(cache=True, inline="always")
 def _advance_truck(pv, hp, s, t, h, nsub, area, cmd, alpha, max_da, kinds, rps, prof, i,
                    rec):

@@ -97,6 +97,15 @@ class StepModel:
         smoothing: Widths of the smoothed parts.
     """
 
+    nu = 1
+    """Inputs per control step (the one valve)."""
+    n_inv = 2
+    """Reward scales of ``inv``: 1 / a_ref, 1 / F_ref."""
+    road_columns = 2
+    """Columns of a step's tire road: height [m], rate [m/s]."""
+    prefix = "hps"
+    """Prefix of the names of the functions built on this model (and their compiled C)."""
+
     def __init__(self, scenario: Scenario, smoothing: Smoothing | None = None) -> None:
         self.ca = casadi()
         self.sc = scenario
@@ -124,6 +133,11 @@ class StepModel:
         self.nx = scenario.n_states
         self.n_theta = self.theta.size
         self.function = self._build()
+
+    @property
+    def n_residuals(self) -> int:
+        """Rows of :meth:`residual_function`'s ``r``: the substeps' comfort, travel, tire."""
+        return self.nsub + 2
 
     def _split(self, th: Any) -> tuple[Any, dict[str, Any], Any]:
         """(car parameters, env constants by name, Wk sections (n_sos, 6)) of a symbolic

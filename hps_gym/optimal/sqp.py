@@ -108,11 +108,14 @@ class GaussNewtonSQP:
                              "fused=False")
         ca = model.ca
         self.model, self.n, self.nx = model, int(n), model.nx
+        self.nu = int(model.nu)
         self.iterations = int(iterations)
         self.regularisation = float(regularisation)
         self.fused = bool(fused)
-        self.n_res = model.nsub + 2
-        self.qp = ca.conic(f"hps_sqp_qp_n{self.n}", qpsol, {"h": ca.DM.ones(n, n).sparsity()},
+        self.n_res = model.n_residuals
+        self.n_u = self.n * self.nu
+        self.qp = ca.conic(f"{model.prefix}_sqp_qp_n{self.n}", qpsol,
+                           {"h": ca.DM.ones(self.n_u, self.n_u).sparsity()},
                            dict(_QUIET.get(qpsol, {}), error_on_fail=self.fused))
         self._lin = _linearisation_map(model, self.n)
         function = self._fused_function() if self.fused else self._qp_data_function()
@@ -129,9 +132,10 @@ class GaussNewtonSQP:
 
     def _symbols(self) -> tuple[Any, ...]:
         ca, m, n = self.model.ca, self.model, self.n
-        return (ca.MX.sym("X", self.nx, n + 1), ca.MX.sym("U", n), ca.MX.sym("a_prev"),
-                ca.MX.sym("road", 2 * m.nsub + 1, 2 * n), ca.MX.sym("inv", 2),
-                ca.MX.sym("theta", m.n_theta))
+        return (ca.MX.sym("X", self.nx, n + 1), ca.MX.sym("U", self.n_u),
+                ca.MX.sym("a_prev", self.nu),
+                ca.MX.sym("road", 2 * m.nsub + 1, m.road_columns * n),
+                ca.MX.sym("inv", m.n_inv), ca.MX.sym("theta", m.n_theta))
 
     def _qp_data(self, xs: Any, us: Any, a_prev: Any, road: Any, inv: Any, th: Any
                  ) -> tuple[Any, ...]:
@@ -142,23 +146,26 @@ class GaussNewtonSQP:
             (H (n, n) the damped Gauss-Newton Hessian M^T M, g (n,) = M^T c, M, c,
             G (n nx, n), g_x (n nx,)).
         """
-        ca, n, nx = self.model.ca, self.n, self.nx
-        x_next, res, a_mat, b_mat, cx, cu = self._lin(xs[:, :n], us.T, road, inv, th)
-        m_rows, c_rows, g_mat, g_vec = _condense(ca, n, nx, self.n_res, x_next - xs[:, 1:],
-                                                 res, a_mat, b_mat, cx, cu)
-        # chatter: sqrt(w) (a_k - a_{k-1}) / 2, linear in the actions
+        ca, n, nx, nu = self.model.ca, self.n, self.nx, self.nu
+        x_next, res, a_mat, b_mat, cx, cu = self._lin(xs[:, :n], ca.reshape(us, nu, n), road,
+                                                      inv, th)
+        m_rows, c_rows, g_mat, g_vec = _condense(ca, n, nx, nu, self.n_res,
+                                                 x_next - xs[:, 1:], res, a_mat, b_mat, cx, cu)
+        # chatter: sqrt(w) (a_k - a_{k-1}) / 2 per input, linear in the actions
         w = ca.sqrt(self.model.chatter_weight(th)) * 0.5
-        d = np.eye(n) - np.eye(n, k=-1)
+        d = np.eye(self.n_u) - np.eye(self.n_u, k=-nu)
         m_all = ca.vertcat(m_rows, w * d)
-        c_all = ca.vertcat(c_rows, w * (us - ca.vertcat(a_prev, us[:-1])))
+        c_all = ca.vertcat(c_rows, w * (us - ca.vertcat(a_prev, us[:-nu])))
         h = ca.mtimes(m_all.T, m_all)
-        h = h + self.regularisation * ca.fmax(ca.mmax(ca.diag(h)), 1e-300) * ca.DM.eye(n)
+        h = h + self.regularisation * ca.fmax(ca.mmax(ca.diag(h)), 1e-300) * \
+            ca.DM.eye(self.n_u)
         return h, ca.mtimes(m_all.T, c_all), m_all, c_all, g_mat, g_vec
 
     def _qp_data_function(self) -> Any:
         ca = self.model.ca
         xs, us, a_prev, road, inv, th = self._symbols()
-        return ca.Function(f"hps_sqp_qp_data_n{self.n}", [xs, us, a_prev, road, inv, th],
+        return ca.Function(f"{self.model.prefix}_sqp_qp_data_n{self.n}",
+                           [xs, us, a_prev, road, inv, th],
                            list(self._qp_data(xs, us, a_prev, road, inv, th)),
                            ["X", "U", "a_prev", "road", "inv", "theta"],
                            ["H", "g", "M", "c", "G", "g_x"])
@@ -176,25 +183,29 @@ class GaussNewtonSQP:
             value = -ca.sumsqr(ca.mtimes(m_all, du) + c_all)
             us = ca.fmin(ca.fmax(us + du, -1.0), 1.0)
             xs = xs + ca.horzcat(ca.MX(nx, 1), ca.reshape(ca.mtimes(g_mat, du) + g_vec, nx, n))
-        return ca.Function(f"hps_sqp_step_n{n}_it{self.iterations}",
+        return ca.Function(f"{self.model.prefix}_sqp_step_n{n}_it{self.iterations}",
                            [x0, xs_in, us_in, a_prev, road, inv, th], [us, xs, value],
                            ["x0", "X", "U", "a_prev", "road", "inv", "theta"],
                            ["U_next", "X_next", "value"])
 
     # -- a control step ------------------------------------------------------------
 
-    def step(self, x0: np.ndarray, a_prev: float, road: np.ndarray, inv: np.ndarray,
-             states: np.ndarray, actions: np.ndarray) -> SQPStep:
-        """Improve the plan (states (n + 1, nx), actions (n,)) from state x0.
+    def step(self, x0: np.ndarray, a_prev: Any, road: np.ndarray, inv: np.ndarray,
+             states: np.ndarray, actions: np.ndarray, theta: np.ndarray | None = None
+             ) -> SQPStep:
+        """Improve the plan (states (n + 1, nx), actions (n nu,)) from state x0.
 
         Args:
             x0: (nx,) the current model state (replaces the plan's first state).
-            a_prev: The action played before this step.
-            road: (2 substeps + 1, 2 n) the tire road of the horizon (rows: RK4 stage
-                times of a step; columns: height and rate of each step side by side).
-            inv: (2,) the reward scales 1 / a_ref, 1 / F_ref.
+            a_prev: The action (nu,) played before this step (a number when nu = 1).
+            road: (2 substeps + 1, road_columns n) the tire road of the horizon (rows: RK4
+                stage times of a step; columns: each step's road columns (height and rate
+                of each tire) side by side).
+            inv: (n_inv,) the model's reward scales (1 / a_ref, 1 / F_ref ...).
             states: The plan's states; states[0] is replaced by x0.
-            actions: The plan's actions.
+            actions: The plan's actions, the nu inputs of every step, step by step.
+            theta: The model's numbers (default :attr:`model`'s): one problem serves every
+                car of its structure.
 
         Returns:
             The improved plan. When a QP of the fused step fails (its solver raises, e.g.
@@ -205,7 +216,7 @@ class GaussNewtonSQP:
         xs = np.array(states, dtype=float, copy=True)
         xs[0] = x0
         us = np.clip(np.asarray(actions, dtype=float), -1.0, 1.0)
-        theta = self.model.theta
+        theta = self.model.theta if theta is None else theta
         if self.fused:
             try:
                 out = self.function(x0, xs.T, us, a_prev, road, inv, theta)
@@ -247,13 +258,13 @@ def _linearisation_map(model: StepModel, n: int) -> Any:
     sym = [ca.SX.sym(lin.name_in(i), lin.sparsity_in(i)) for i in range(lin.n_in())]
     cse = ca.Function(f"{lin.name()}_cse", sym, lin(*sym), lin.name_in(), lin.name_out(),
                       {"cse": True})
-    return cse.map(f"hps_step_lin_n{n}", "serial", n, [3, 4], [])
+    return cse.map(f"{model.prefix}_step_lin_n{n}", "serial", n, [3, 4], [])
 
 
-def _condense(ca: Any, n: int, nx: int, nr: int, gaps: Any, res: Any, a_mat: Any,
+def _condense(ca: Any, n: int, nx: int, nu: int, nr: int, gaps: Any, res: Any, a_mat: Any,
               b_mat: Any, cx: Any, cu: Any) -> tuple[Any, Any, Any, Any]:
     """Eliminate the state deviations (symbolic): ``dx_k = G_k du + g_k`` (dx_0 = 0), and
-    the residual rows ``M du + c``.
+    the residual rows ``M du + c``; ``du`` holds the nu inputs of every step, step by step.
 
     Args:
         gaps: (nx, n) the shooting defects (next state of step k minus node k + 1).
@@ -261,24 +272,26 @@ def _condense(ca: Any, n: int, nx: int, nr: int, gaps: Any, res: Any, a_mat: Any
             step (columns).
 
     Returns:
-        (M (n nr, n), c (n nr,), G of dx_1..dx_n (n nx, n), g (n nx,)).
+        (M (n nr, n nu), c (n nr,), G of dx_1..dx_n (n nx, n nu), g (n nx,)).
     """
-    gk, ok = ca.MX(nx, n), ca.MX(nx, 1)
+    gk, ok = ca.MX(nx, n * nu), ca.MX(nx, 1)
     m_rows, c_rows, g_rows, g_off = [], [], [], []
     for k in range(n):
         ak = a_mat[:, k * nx:(k + 1) * nx]
         cxk = cx[:, k * nx:(k + 1) * nx]
-        m_rows.append(ca.mtimes(cxk, gk) + _column(ca, cu[:, k], k, nr, n))
+        m_rows.append(ca.mtimes(cxk, gk) + _block(ca, cu[:, k * nu:(k + 1) * nu], k, n))
         c_rows.append(res[:, k] + ca.mtimes(cxk, ok))
-        gk = ca.mtimes(ak, gk) + _column(ca, b_mat[:, k], k, nx, n)
+        gk = ca.mtimes(ak, gk) + _block(ca, b_mat[:, k * nu:(k + 1) * nu], k, n)
         ok = ca.mtimes(ak, ok) + gaps[:, k]
         g_rows.append(gk)
         g_off.append(ok)
     return ca.vertcat(*m_rows), ca.vertcat(*c_rows), ca.vertcat(*g_rows), ca.vertcat(*g_off)
 
 
-def _column(ca: Any, column: Any, k: int, rows: int, n: int) -> Any:
-    """A (rows, n) matrix that is ``column`` in column k and zero elsewhere."""
-    out = ca.MX(rows, n)
-    out[:, k] = column
+def _block(ca: Any, block: Any, k: int, n: int) -> Any:
+    """A (rows, n nu) matrix that is ``block`` (rows, nu) in step k's columns and zero
+    elsewhere."""
+    rows, nu = block.shape
+    out = ca.MX(rows, n * nu)
+    out[:, k * nu:(k + 1) * nu] = block
     return out

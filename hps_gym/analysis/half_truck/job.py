@@ -122,6 +122,13 @@ def _parse(argv: Sequence[str]) -> argparse.Namespace:
     p.add_argument("--jobs", type=int, default=None,
                    help="worker processes, one plant each (default: one per plant, at most "
                         "one per CPU)")
+    p.add_argument("--mpc", action="store_true",
+                   help="run only the two-valve MPC rows (hps_gym.analysis.half_truck.mpc; "
+                        "needs CasADi and OUT/run.json of a finished job for the laws' "
+                        "gains) and write OUT/mpc_episodes.csv and mpc_run.json")
+    p.add_argument("--mpc-seeds", type=int, default=1, choices=range(1, suite.N_SEEDS + 1),
+                   metavar=f"1-{suite.N_SEEDS}",
+                   help="road seeds per road of the MPC rows (default 1)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     return p.parse_args(list(argv))
 
@@ -138,10 +145,32 @@ def main(argv: Sequence[str] | None = None, command: str | None = None) -> int:
         raise SystemExit(f"{PROG}: unknown plant(s) {bad or [args.plants]}; valid: "
                          f"{list(valid)}")
     jobs = job_count(len(plants), args.jobs)
+    if args.mpc:
+        return _main_mpc(args, plants, jobs, command or " ".join([PROG, *argv]))
     work = [(p, args.seeds, args.quiet) for p in plants]
     t0 = time.perf_counter()
     results = map_plants(run_plant, work, jobs)
     path = write(args.out, results, command or " ".join([PROG, *argv]),
                  time.perf_counter() - t0, jobs, args.seeds)
     print(f"Report: {Path(path).resolve()}")
+    return 0
+
+
+def _main_mpc(args: argparse.Namespace, plants: Sequence[str], jobs: int, command: str
+              ) -> int:
+    from hps_gym.analysis.half_truck import mpc
+
+    run_json = Path(args.out) / "run.json"
+    if not run_json.is_file():
+        raise SystemExit(f"{PROG}: --mpc needs {run_json} (the laws' gains): run the job "
+                         f"without --mpc first")
+    tuning_records = json.loads(run_json.read_text())["tuning"]
+    missing = [p for p in plants if p not in tuning_records]
+    if missing:
+        raise SystemExit(f"{PROG}: {run_json} has no tuning record of {missing}")
+    work = [(p, tuning_records[p], args.mpc_seeds, args.quiet) for p in plants]
+    t0 = time.perf_counter()
+    results = map_plants(mpc.run_plant, work, jobs)
+    mpc.write(args.out, results, command, time.perf_counter() - t0, args.mpc_seeds)
+    print(f"MPC rows: {(Path(args.out) / mpc.EPISODES).resolve()}")
     return 0

@@ -131,7 +131,9 @@ def run_group(predictor: Any, scenarios: Sequence[Scenario], config: HalfTruckCo
     """One policy over scenarios sharing ``config`` (payload and duration), batched.
 
     Args:
-        predictor: Has ``predict(obs (N, n_obs)) -> (actions (N, 2), state)``.
+        predictor: Has ``predict(obs (N, n_obs)) -> (actions (N, 2), state)``; one with a
+            ``bind(core)`` method is bound to the trucks' HalfCore after the reset (a
+            full-state controller, e.g. :class:`hps_gym.optimal.half_truck.HalfTruckMPCBatch`).
         scenarios: The episodes (their roads; payload and duration are ``config``'s).
         config: The env (:func:`env_config`).
         replay: Compute the 1 kHz metrics (else only the return, its terms and the 100 Hz
@@ -154,6 +156,8 @@ def run_group(predictor: Any, scenarios: Sequence[Scenario], config: HalfTruckCo
     roads = [road_sampler(s.road, config.duration).sample(rng)
              for s, rng in zip(scenarios, rngs)]
     _, obs = core.reset(range(n), rngs, _Given(roads))
+    if callable(getattr(predictor, "bind", None)):  # a full-state controller reads the trucks
+        predictor.bind(core)
     steps = config.n_steps
     actions = np.empty((n, steps, 2))
     seat = np.zeros((n, steps + 1))  # at rest at t = 0, then every step

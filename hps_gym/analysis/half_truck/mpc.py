@@ -1,0 +1,183 @@
+"""The half-truck's two-valve MPC rows: ``hps-gym evaluate --model half_truck --mpc``.
+
+The fast MPC (:class:`hps_gym.optimal.half_truck.HalfTruckMPC`, 20 steps, full state) with
+each road preview of :data:`hps_gym.optimal.half_truck.PREVIEWS` runs on the evaluation
+families' episodes of the first ``seeds`` road seeds, beside passive, the plant's best law
+and its wheelbase-preview law with the gains of the committed tuning record
+(``run.json``), so every row is paired on the same episodes. At 10-20 ms per control step
+it is the costly part of the half-truck evaluation; it writes its own files beside the
+report (:data:`EPISODES`, :data:`RUN`) and the report reads them. Needs CasADi
+(``pip install hps-gym[optimal]``).
+
+Comparisons are paired per episode (road, payload and seed) with a 95 % Student-t
+interval over the episodes, n the episodes: with one road seed there are no seed means
+to take an interval over.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hps_gym.analysis.half_truck import policies as pol
+from hps_gym.analysis.half_truck import scenarios
+from hps_gym.analysis.half_truck.rollout import TERMS, run
+from hps_gym.analysis.half_truck.tables import rear_objective_pair
+from hps_gym.analysis.report import csv_text
+from hps_gym.analysis.rollout import Policy
+from hps_gym.analysis.statistics import objective_pair, stratified, t_interval
+from hps_gym.files import write_atomic
+
+__all__ = ["EPISODES", "HORIZON", "RUN", "VARIANTS", "comparison", "mpc_policies",
+           "read_episodes", "run_plant", "write"]
+
+EPISODES = "mpc_episodes.csv"
+"""The MPC stage's episode rows (one per controller and episode)."""
+RUN = "mpc_run.json"
+"""The MPC stage's command, times and per-step latency."""
+HORIZON = 20
+"""Control steps of the MPC's horizon (the quarter car's fast MPC's)."""
+VARIANTS: tuple[tuple[str, str, str], ...] = (
+    ("mpc_full", "full", "MPC, full preview (full state)"),
+    ("mpc_wheelbase", "wheelbase", "MPC, wheelbase preview (full state)"),
+    ("mpc_none", "none", "MPC, no preview (full state)"),
+)
+"""(row key, preview, label) of the MPC rows."""
+COLUMNS = ("controller", "plant", "family", "road", "load", "seed", "return",
+           *(f"return_{t}" for t in TERMS), "aw_rms", "aw_rms_rear", "dlc_rear",
+           "travel_peak_rear", "pitch_acc_rms")
+"""Columns of :data:`EPISODES`."""
+
+
+class _MPCPolicy:
+    """``make(config)`` of an MPC row: a fresh batch controller, its latency kept."""
+
+    def __init__(self, preview: str, sink: list[float]) -> None:
+        self.preview, self.sink = preview, sink
+
+    def __call__(self, config: Any) -> Any:
+        from hps_gym.optimal.half_truck import HalfTruckMPCBatch
+
+        batch = HalfTruckMPCBatch(preview=self.preview, horizon=HORIZON)
+        self.sink.append(batch)
+        return batch
+
+
+def mpc_policies(record: Mapping[str, Any], latency: dict[str, list[Any]]) -> list[Policy]:
+    """Passive, the plant's best law, its wheelbase-preview law (gains of ``record``, the
+    plant's tuning record) and the MPC rows; ``latency[key]`` collects each MPC row's
+    batch controllers (their step times)."""
+    base = [p for p in pol.policies(record)
+            if p.key in ("passive", record["best_law"], pol.preview_key(record["best_law"]))]
+    out = list(base)
+    for key, preview, label in VARIANTS:
+        latency[key] = []
+        out.append(Policy(key, label, _MPCPolicy(preview, latency[key]),
+                          knows="the exact state; the road as its preview says",
+                          kind="mpc"))
+    return out
+
+
+def run_plant(args: tuple[str, Mapping[str, Any], int, bool]) -> dict[str, Any]:
+    """The MPC stage of one plant (``(plant, tuning record, seeds, quiet)``)."""
+    from threadpoolctl import threadpool_limits
+
+    plant, record, seeds, quiet = args
+    t0, c0 = time.perf_counter(), time.process_time()
+    latency: dict[str, list[Any]] = {}
+    with threadpool_limits(limits=1):
+        scen = scenarios.evaluation(seeds)
+        rows = run(mpc_policies(record, latency), scen, plant, progress=not quiet)
+    steps = {k: np.array([t for b in batches for m in b.mpcs for t in m.step_times[1:]])
+             for k, batches in latency.items()}
+    fails = {k: int(sum(m.failures for b in batches for m in b.mpcs))
+             for k, batches in latency.items()}
+    lat = {k: {"steps": int(v.size), "p50_ms": round(float(np.median(v)) * 1e3, 2),
+               "p99_ms": round(float(np.percentile(v, 99)) * 1e3, 2),
+               "max_ms": round(float(v.max()) * 1e3, 2), "failed_steps": fails[k]}
+           for k, v in steps.items()}
+    return {"plant": plant, "rows": rows, "latency": lat, "best_law": record["best_law"],
+            "times": (time.perf_counter() - t0, time.process_time() - c0)}
+
+
+def write(out: str | Path, results: Sequence[Mapping[str, Any]], command: str,
+          wall_time: float, seeds: int) -> None:
+    """Write :data:`EPISODES` and :data:`RUN` into ``out``."""
+    out = Path(out)
+    rows = [{k: r[k] for k in COLUMNS} for res in results for r in res["rows"]]
+    write_atomic(out / EPISODES, csv_text(rows, COLUMNS))
+    meta = {"command": command, "wall_time": round(wall_time, 1), "seeds": seeds,
+            "horizon": HORIZON, "load_average_start": _load(),
+            "plant_times": {res["plant"]: [round(t, 1) for t in res["times"]]
+                            for res in results},
+            "best_law": {res["plant"]: res["best_law"] for res in results},
+            "latency": {res["plant"]: res["latency"] for res in results}}
+    write_atomic(out / RUN, json.dumps(meta, indent=1) + "\n")
+
+
+def _load() -> float | None:
+    try:
+        import os
+
+        return round(os.getloadavg()[0], 2)
+    except OSError:
+        return None
+
+
+def read_episodes(path: str | Path) -> list[dict[str, Any]]:
+    """The rows of an :data:`EPISODES` file (numbers as floats, seeds as ints)."""
+    text = Path(path).read_text()
+    out = []
+    for r in csv.DictReader(io.StringIO(text)):
+        row: dict[str, Any] = dict(r)
+        for k in COLUMNS[6:]:
+            row[k] = float(r[k])
+        row["seed"] = int(r["seed"])
+        out.append(row)
+    return out
+
+
+def _paired(rows: Sequence[Mapping[str, Any]], a: str, b: str, metric: str) -> list[float]:
+    """Per-episode paired values of a against b (rows of one plant and family)."""
+    def key(r: Mapping[str, Any]) -> tuple:
+        return r["road"], r["load"], r["seed"]
+
+    by = {c: {key(r): r for r in rows if r["controller"] == c} for c in (a, b, "passive")}
+    vals = []
+    for k, ra in by[a].items():
+        rb, rp = by[b].get(k), by["passive"].get(k)
+        if rb is None or rp is None:
+            continue
+        if metric == "objective":
+            vals.append(objective_pair(ra, rp) - objective_pair(rb, rp))
+        elif metric == "rear_objective":
+            vals.append(rear_objective_pair(ra, rp) - rear_objective_pair(rb, rp))
+        else:
+            vals.append(math.log(ra[metric] / rb[metric]))
+    return vals
+
+
+def comparison(rows: Sequence[Mapping[str, Any]], plant: str, family: str, a: str, b: str,
+               metric: str = "objective") -> tuple[float, float, float, int]:
+    """Controller a against b on one plant and family, paired per episode: (mean, 95 %
+    low, high, n episodes). ``"all"`` stratifies the evaluation families (equal weights).
+
+    ``metric``: ``"objective"`` or ``"rear_objective"`` (differences of the scores against
+    passive [% points]) or a metric column (its paired % change, geometric mean).
+    """
+    pick = [r for r in rows if r["plant"] == plant]
+    fams = sorted({r["family"] for r in pick}) if family == "all" else [family]
+    groups = {f: _paired([r for r in pick if r["family"] == f], a, b, metric) for f in fams}
+    e = stratified(groups) if len(groups) > 1 else t_interval(groups[fams[0]])
+    if metric in ("objective", "rear_objective"):
+        return e.mean, e.low, e.high, e.n
+    return (100 * math.expm1(e.mean), 100 * math.expm1(e.low), 100 * math.expm1(e.high),
+            e.n)

@@ -1,0 +1,161 @@
+"""The half-truck's smoothed step and two-valve MPC (hps_gym.optimal.half_truck).
+
+The model runs on CasADi's virtual machine here (no C compiler needed); the compiled
+closed-loop check is marked slow.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+
+import numpy as np
+import pytest
+
+needs_casadi = pytest.mark.skipif(importlib.util.find_spec("casadi") is None,
+                                  reason="needs the optimal extra (CasADi)")
+
+BUMP = {"type": "half_sine", "height": 0.1, "length": 1.0, "speed": 10.0, "start_time": 0.1}
+
+
+def _env(plant: str = "paper", duration: float = 0.6, road: dict = BUMP):
+    import gymnasium as gym
+
+    env = gym.make("HPSHalfTruck-v0", plant=plant, duration=duration)
+    obs, _ = env.reset(seed=0, options={"road": road})
+    return env, obs
+
+
+def test_plant_state_is_the_core_and_a_truck_view_reads_the_same():
+    from hps_gym.half_truck.core import HalfCore
+
+    env, _ = _env()
+    for a in ([0.3, -0.5], [-1.0, 1.0], [0.7, 0.2]):
+        env.step(np.array(a, dtype=np.float32))
+    ps = env.unwrapped.plant_state()
+    assert ps.step == 3 and ps.time == pytest.approx(3 * env.unwrapped.dt)
+    np.testing.assert_allclose(ps.last_action, [0.7, 0.2], atol=1e-7)
+    assert ps.state.shape == (8,) and np.all(ps.orifice_area > 0)
+    ps.state[:] = 99.0  # a copy: the env is untouched
+    assert env.unwrapped.plant_state().state[0] != 99.0
+    core = HalfCore(env.unwrapped.config, 1)
+    view = core.view(0)
+    assert view.unwrapped is view and view.config is core.config
+    times = np.linspace(0.0, 0.5, 7)
+    rows = env.unwrapped.tire_roads(times)
+    assert rows.shape == (7, 4) and np.any(rows[:, 0] != 0.0)
+
+
+@needs_casadi
+@pytest.mark.parametrize("plant", ["paper", "field"])
+def test_the_smoothed_step_follows_the_env(plant):
+    """Random two-valve actions: the smoothed model's return and final state stay within
+    the smoothing's reach of the exact env's."""
+    from hps_gym.optimal.half_truck import HalfTruckStepModel, half_truck_scenario, model_state
+
+    env, _ = _env(plant)
+    sc = half_truck_scenario(env)
+    model = HalfTruckStepModel(sc)
+    assert model.nu == 2 and model.nx == sc.n_states
+    acts = np.random.default_rng(1).uniform(-1.0, 1.0, (sc.n_steps, 2))
+    states, ret = model.simulate(acts)
+    total = 0.0
+    for a in acts:
+        total += env.step(a.astype(np.float32))[1]
+    assert ret == pytest.approx(total, rel=2e-3)
+    x = model_state(env.unwrapped.plant_state(), sc.a_center)
+    np.testing.assert_allclose(states[-1][:8], x[:8], atol=2e-3)
+
+
+@needs_casadi
+def test_the_two_valve_fused_step_is_the_stepwise_step():
+    from hps_gym.optimal.half_truck import HalfTruckStepModel, half_truck_scenario
+    from hps_gym.optimal.sqp import GaussNewtonSQP
+
+    env, _ = _env(duration=0.3)
+    sc = half_truck_scenario(env, extra_steps=4)
+    model = HalfTruckStepModel(sc)
+    n = 3
+    x0 = model.simulate(np.zeros((1, 2)))[0][0]
+    road = np.concatenate([sc.road_window(k) for k in range(n)], axis=1)
+    states = [x0]
+    for k in range(n):
+        states.append(np.asarray(model.function(states[-1], np.zeros(2), sc.road_window(k),
+                                                sc.inv, model.theta)[0]).ravel())
+    plans = []
+    for fused in (True, False):
+        sqp = GaussNewtonSQP(model, n, compiled=False, fused=fused, iterations=2)
+        step = sqp.step(x0, np.zeros(2), road, sc.inv, np.array(states), np.full(2 * n, 0.1))
+        assert step.qp_success
+        plans.append(step)
+    assert plans[0].actions.shape == (2 * n,)
+    np.testing.assert_allclose(plans[0].actions, plans[1].actions, atol=1e-9)
+    np.testing.assert_allclose(plans[0].states, plans[1].states, atol=1e-9)
+
+
+@needs_casadi
+def test_each_preview_knows_only_its_road():
+    from hps_gym.optimal.half_truck import HalfTruckMPC, half_truck_scenario
+
+    env, _ = _env(duration=1.0)
+    k = 15  # 0.15 s: the front tire on the bump, the rear's half of it still unknown
+    for _ in range(k):
+        env.step(np.zeros(2, dtype=np.float32))
+    horizon = 50  # 0.5 s: beyond the 0.42 s wheelbase delay at 10 m/s
+    truth = half_truck_scenario(env, extra_steps=horizon + 1)
+    m = 2 * truth.substeps
+    exact = truth.tire_road[k * m:(k + horizon) * m + 1]
+    known = int(np.floor(env.unwrapped.wheelbase_delay / (0.5 * env.unwrapped.dt
+                                                         / truth.substeps)))
+    for preview in ("full", "wheelbase", "none"):
+        mpc = HalfTruckMPC(env, horizon=horizon, preview=preview, compiled=False)
+        mpc.scenario = truth
+        w = mpc._windows(k)
+        rows = np.concatenate([w[0], *[x[1:] for x in w[1:]]])
+        assert rows.shape == exact.shape
+        if preview == "full":
+            np.testing.assert_array_equal(rows, exact)
+            continue
+        np.testing.assert_array_equal(rows[:, 0:2], np.tile([exact[0, 0], 0.0], (len(rows), 1)))
+        if preview == "none":
+            np.testing.assert_array_equal(rows[:, 2:4],
+                                          np.tile([exact[0, 2], 0.0], (len(rows), 1)))
+        else:
+            np.testing.assert_array_equal(rows[:known + 1, 2:4], exact[:known + 1, 2:4])
+            assert np.all(rows[known + 1:, 2] == exact[known, 2])
+            assert np.all(rows[known + 1:, 3] == 0.0)
+            assert np.any(exact[known + 1:, 2] != exact[known, 2])  # it did not know
+
+
+@needs_casadi
+def test_bad_mpc_settings_name_the_value():
+    from hps_gym.optimal.half_truck import HalfTruckMPC, HalfTruckMPCBatch
+
+    env, _ = _env()
+    with pytest.raises(ValueError, match="preview='ahead'.*full"):
+        HalfTruckMPC(env, preview="ahead")
+    with pytest.raises(ValueError, match="horizon=0"):
+        HalfTruckMPCBatch(horizon=0)
+    import gymnasium as gym
+
+    with pytest.raises(ValueError, match="HPSHalfTruck-v0"):
+        HalfTruckMPC(gym.make("HPSQuarterCar-v0"))
+
+
+@needs_casadi
+@pytest.mark.slow
+def test_preview_mpc_ranks_full_over_wheelbase_over_none_over_passive():
+    """Compiled fast MPC on a 2 s bump at 5 m/s (paper plant): knowing more road pays."""
+    from hps_gym.optimal.half_truck import HalfTruckMPC
+
+    road = {"type": "half_sine", "height": 0.1, "length": 1.0, "speed": 5.0}
+    returns = {}
+    for preview in ("full", "wheelbase", "none", None):
+        env, obs = _env(duration=2.0, road=road)
+        mpc = HalfTruckMPC(env, preview=preview) if preview else None
+        total, done = 0.0, False
+        while not done:
+            a = mpc.predict(obs)[0] if mpc else np.zeros(2, dtype=np.float32)
+            obs, r, terminated, truncated, _ = env.step(a)
+            total, done = total + r, terminated or truncated
+        returns[preview] = total
+    assert returns["full"] > returns["wheelbase"] > returns["none"] > returns[None]
