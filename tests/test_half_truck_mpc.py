@@ -159,3 +159,57 @@ def test_preview_mpc_ranks_full_over_wheelbase_over_none_over_passive():
             total, done = total + r, terminated or truncated
         returns[preview] = total
     assert returns["full"] > returns["wheelbase"] > returns["none"] > returns[None]
+
+
+@needs_casadi
+@pytest.mark.slow
+def test_the_ceiling_is_at_least_every_start_and_packs_two_inputs():
+    from hps_gym.optimal import half_truck_ceiling as hc
+
+    kw = {"plant": "paper", "duration": 0.2}
+    road = {"type": "half_sine", "height": 0.1, "length": 1.0, "speed": 8.0, "start_time": 0.02}
+    n = 20
+    pair, fixed = hc.best_fixed_pair(kw, road, 0, n_grid=3, refine=1)
+    assert fixed >= hc.replay(kw, road, 0, np.zeros((n, 2)))[0]
+    starts = {"passive": np.zeros((n, 2)), "best_fixed": np.tile(pair, (n, 1))}
+    res = hc.ceiling(kw, road, 0, starts, solve_from=("best_fixed",))
+    assert res.actions.shape == (n, 2)
+    assert res.episode_return >= max(res.start_returns.values())
+    assert res.episode_return == pytest.approx(hc.replay(kw, road, 0, res.actions)[0])
+    assert len(res.starts) == 1 and res.starts[0].name == "best_fixed"
+
+
+def test_headroom_closed_is_zero_at_the_fixed_pair_and_one_at_the_ceiling():
+    from hps_gym.optimal.study.half_truck_ceiling import closed
+
+    row = {"best_fixed": -20.0, "ceiling": -10.0, "a": -15.0, "b": -25.0}
+    assert closed(row, "best_fixed") == 0.0 and closed(row, "ceiling") == 1.0
+    assert closed(row, "a") == 0.5 and closed(row, "b") == -0.5
+    assert np.isnan(closed({**row, "ceiling": -20.0}, "a"))
+
+
+def test_mpc_rows_pair_per_episode():
+    from hps_gym.analysis.half_truck.mpc import comparison
+
+    def row(c, fam, road, ret, rear=1.0):
+        return {"controller": c, "plant": "paper", "family": fam, "road": road, "load": "full",
+                "seed": 0, "return": ret, "aw_rms_rear": rear}
+
+    rows = [row("passive", "bump", "r1", -100.0), row("passive", "bump", "r2", -50.0),
+            row("a", "bump", "r1", -80.0, 2.0), row("a", "bump", "r2", -40.0, 2.0),
+            row("b", "bump", "r1", -90.0), row("b", "bump", "r2", -45.0),
+            row("passive", "iso", "r3", -10.0), row("a", "iso", "r3", -5.0),
+            row("b", "iso", "r3", -10.0)]
+    mean, lo, hi, n = comparison(rows, "paper", "bump", "a", "b")
+    assert (mean, n) == (pytest.approx(10.0), 2) and lo == hi == pytest.approx(10.0)
+    mean, *_ = comparison(rows, "paper", "bump", "a", "b", "aw_rms_rear")
+    assert mean == pytest.approx(100.0)  # twice the rear Wk RMS: +100 %
+    mean, *_ = comparison(rows, "paper", "all", "a", "b")  # families weighted equally
+    assert mean == pytest.approx((10.0 + 50.0) / 2)
+
+
+def test_the_mpc_stage_needs_the_tuning_record(tmp_path):
+    from hps_gym.analysis.half_truck.job import main
+
+    with pytest.raises(SystemExit, match="run.json"):
+        main(["--mpc", "--out", str(tmp_path), "--quiet"])

@@ -97,13 +97,14 @@ class ShootingProblem:
         ca = model.ca
         self.model, self.n, self.nx = model, int(n), model.nx
         self.scale = np.asarray(scale, dtype=float)
-        nx, nr = self.nx, 2 * model.nsub + 1
+        nx, nr, nu = self.nx, 2 * model.nsub + 1, int(model.nu)
+        self.nu = nu
         xs = ca.MX.sym("X", nx, n)
-        u = ca.MX.sym("U", 1, n)
+        u = ca.MX.sym("U", nu, n)
         x0 = ca.MX.sym("x0", nx)
-        a_prev = ca.MX.sym("a_prev")
-        road = ca.MX.sym("road", nr, 2 * n)
-        inv = ca.MX.sym("inv", 2)
+        a_prev = ca.MX.sym("a_prev", nu)
+        road = ca.MX.sym("road", nr, model.road_columns * n)
+        inv = ca.MX.sym("inv", model.n_inv)
         theta = ca.MX.sym("theta", model.n_theta)
         s = ca.MX.sym("scale", nx)  # a parameter too: one compiled solver for every scale
         prev = ca.horzcat(x0 / s, xs[:, : n - 1])
@@ -112,7 +113,11 @@ class ShootingProblem:
                                    ca.repmat(theta, 1, n))
         defects = x_next / ca.repmat(s, 1, n) - xs
         us = ca.horzcat(a_prev, u)
-        chatter = model.chatter(us[1:], us[:-1], model.chatter_weight(theta))
+        if nu == 1:
+            chatter = model.chatter(us[1:], us[:-1], model.chatter_weight(theta))
+        else:  # each input's -w (du / 2)^2, w its chatter weight
+            du = 0.5 * (us[:, 1:] - us[:, :-1])
+            chatter = -model.chatter_weight(theta) * ca.sum1(du * du)
         total = ca.sum2(ca.sum1(terms)) + ca.sum2(chatter)
         self.w = ca.veccat(xs, u)
         self.p = ca.vertcat(x0, a_prev, ca.vec(road), inv, theta, s)
@@ -121,34 +126,38 @@ class ShootingProblem:
         if compiled:
             from hps_gym.optimal.codegen import compiled_nlpsol
 
-            self.solver = compiled_nlpsol(ca, f"hps_shooting_n{n}", nlp, opts)
+            self.solver = compiled_nlpsol(ca, f"{model.prefix}_shooting_n{n}", nlp, opts)
         else:
-            self.solver = ca.nlpsol("hps_shooting", "ipopt", nlp, opts)
-        self.n_w = nx * n + n
+            self.solver = ca.nlpsol(f"{model.prefix}_shooting", "ipopt", nlp, opts)
+        self.n_w = nx * n + nu * n
         lb = np.full(self.n_w, -np.inf)
         ub = np.full(self.n_w, np.inf)
         lb[nx * n:], ub[nx * n:] = -1.0, 1.0
         self.lbw, self.ubw = lb, ub
 
     def pack(self, states: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """Decision vector from states (n + 1, nx) [physical] and actions (n,)."""
+        """Decision vector from states (n + 1, nx) [physical] and actions (n,) (or
+        (n, nu): the nu inputs of every step)."""
         xs = (np.asarray(states, float)[1:] / self.scale).T  # (nx, n)
         return np.concatenate([xs.ravel(order="F"), np.clip(np.ravel(actions), -1, 1)])
 
     def unpack(self, w: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(states (n + 1, nx) [physical], actions (n,)) of a decision vector."""
+        """(states (n + 1, nx) [physical], actions (n,), or (n, nu) for nu > 1) of a
+        decision vector."""
         w = np.asarray(w, float).ravel()
         n, nx = self.n, self.nx
         xs = w[: nx * n].reshape((nx, n), order="F").T * self.scale
-        return np.vstack([x0, xs]), w[nx * n:].copy()
+        acts = w[nx * n:].copy()
+        return np.vstack([x0, xs]), acts if self.nu == 1 else acts.reshape(n, self.nu)
 
-    def params(self, x0: np.ndarray, a_prev: float, road_windows: np.ndarray,
-               inv: tuple[float, float]) -> np.ndarray:
-        """Parameter vector: road_windows (n, 2 substeps + 1, 2), the tire road per step;
-        then the model's numbers and the state scale."""
-        road = np.concatenate(list(road_windows), axis=1)  # (nr, 2 n)
-        return np.concatenate([x0, [a_prev], road.ravel(order="F"), inv, self.model.theta,
-                               self.scale])
+    def params(self, x0: np.ndarray, a_prev: Any, road_windows: np.ndarray,
+               inv: Any) -> np.ndarray:
+        """Parameter vector: the previous action (nu,), road_windows (n, 2 substeps + 1,
+        road_columns), the tire road per step, the reward scales (n_inv,); then the
+        model's numbers and the state scale."""
+        road = np.concatenate(list(road_windows), axis=1)  # (nr, road_columns n)
+        return np.concatenate([x0, np.atleast_1d(a_prev), road.ravel(order="F"), inv,
+                               self.model.theta, self.scale])
 
     def solve(self, w0: np.ndarray, p: np.ndarray, x0: np.ndarray,
               lam_g0: np.ndarray | None = None) -> Solution:

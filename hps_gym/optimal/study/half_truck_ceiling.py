@@ -1,0 +1,178 @@
+"""The half-truck's ceiling study: how much of the headroom each controller closes.
+
+On short episodes (:data:`EPISODES`, each at the empty and the full truck; they are
+not the evaluation's roads, which at 13-23 s are beyond an episode-long NLP) it runs
+passive, the best fixed (front, rear) pair of that episode
+(:func:`hps_gym.optimal.half_truck_ceiling.best_fixed_pair`), the plant's best law per
+strut and its wheelbase-preview law (the gains of the half-truck evaluation's tuning
+record, ``docs/evaluation/half_truck/run.json``), the two-valve fast MPC with each road
+preview, and the ceiling (:func:`hps_gym.optimal.half_truck_ceiling.ceiling`, IPOPT from
+the full-preview MPC's commands). The headroom a controller closes is
+``(R - R_fixed) / (R_ceiling - R_fixed)``: 0 at the best fixed pair, 1 at the ceiling.
+
+    NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 python scripts/half_truck_ceiling.py \\
+        --gains docs/evaluation/half_truck/run.json --out docs/optimal/half_truck_ceiling.json
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+__all__ = ["CONTROLLERS", "EPISODES", "LOADS", "closed", "render", "run_plant"]
+
+EPISODES: tuple[tuple[str, dict[str, Any], float], ...] = (
+    ("bump 8 m/s", {"type": "half_sine", "height": 0.1, "length": 1.0, "speed": 8.0,
+                    "start_time": 0.1}, 1.2),
+    ("sine 1.5 Hz at 10 m/s", {"type": "sine", "amplitude": 0.03, "frequency": 1.5,
+                               "speed": 10.0}, 1.5),
+    ("ISO C at 10 m/s", {"type": "iso8608", "class": "C", "speed": 10.0, "seed": 7}, 1.5),
+)
+"""(name, road, duration [s]) of the study's episodes."""
+LOADS = ("full", "empty")
+CONTROLLERS = ("passive", "best_fixed", "law", "law_wheelbase", "mpc_none", "mpc_wheelbase",
+               "mpc_full", "ceiling")
+"""The columns of a row, in order (``law``: the plant's best law per strut)."""
+WHEELBASE_PREVIEW = (0.03, 0.1, 0.2)
+
+
+def _env_kwargs(plant: str, load: str, duration: float) -> dict[str, Any]:
+    return {"plant": plant, "load": load, "duration": duration,
+            "wheelbase_preview": WHEELBASE_PREVIEW}
+
+
+def run_plant(plant: str, record: Mapping[str, Any], episodes: Sequence[tuple] = EPISODES,
+              loads: Sequence[str] = LOADS) -> list[dict[str, Any]]:
+    """Every controller and the ceiling on the plant's episodes.
+
+    Args:
+        plant: ``"paper"`` or ``"field"``.
+        record: The plant's tuning record of the half-truck evaluation (``best_law``,
+            ``laws``, ``preview``).
+        episodes: (name, road, duration) triples.
+        loads: Payloads.
+
+    Returns:
+        One row per episode: identifiers, each of :data:`CONTROLLERS`' return, the best
+        fixed pair, the ceiling's source, IPOPT's status, iterations and solve time, and
+        the MPC's median step time.
+    """
+    from hps_gym.analysis.half_truck.policies import PREVIEW, predictor
+    from hps_gym.optimal import half_truck_ceiling as hc
+    from hps_gym.optimal.half_truck import HalfTruckMPC
+
+    best = record["best_law"]
+    gains = record["laws"][best]["gains"]
+    pv = record["preview"]
+    rows = []
+    for name, road, duration in episodes:
+        for load in loads:
+            kw = _env_kwargs(plant, load, duration)
+            pair, r_fixed = hc.best_fixed_pair(kw, road, 0)
+            n = round(duration / 0.01)
+            out: dict[str, Any] = {"plant": plant, "episode": name, "load": load,
+                                   "duration": duration, "best_fixed_pair": list(pair),
+                                   "best_law": best}
+            out["passive"] = hc.replay(kw, road, 0, np.zeros((n, 2)))[0]
+            out["best_fixed"] = r_fixed
+            starts = {"passive": np.zeros((n, 2)), "best_fixed": np.tile(pair, (n, 1))}
+            makers = {
+                "law": lambda e: predictor(best, e.unwrapped.config, gains),
+                "law_wheelbase": lambda e: predictor(PREVIEW, e.unwrapped.config, pv["gains"],
+                                                     base=(best, gains)),
+            }
+            for key, make in makers.items():
+                acts, out[key] = hc.closed_loop(kw, road, 0, make)
+                starts[key] = acts
+            for preview in ("none", "wheelbase", "full"):
+                mpcs: list[Any] = []
+
+                def make(e: Any, preview: str = preview, sink: list = mpcs) -> Any:
+                    sink.append(HalfTruckMPC(e, preview=preview))
+                    return sink[-1]
+
+                acts, out[f"mpc_{preview}"] = hc.closed_loop(kw, road, 0, make)
+                starts[f"mpc_{preview}"] = acts
+                out[f"mpc_{preview}_step_ms"] = round(
+                    float(np.median(mpcs[0].step_times[1:])) * 1e3, 2)
+            res = hc.ceiling(kw, road, 0, starts, solve_from=("mpc_full",))
+            out["ceiling"] = res.episode_return
+            out["ceiling_source"] = res.source
+            s = res.starts[0]
+            out["ipopt"] = {"status": s.status, "iterations": s.iterations,
+                            "solve_time_s": round(s.wall_time, 1),
+                            "model_objective": s.model_objective}
+            rows.append(out)
+    return rows
+
+
+def closed(row: Mapping[str, Any], key: str) -> float:
+    """The share of the headroom beyond the best fixed pair that ``key`` closes."""
+    span = row["ceiling"] - row["best_fixed"]
+    return (row[key] - row["best_fixed"]) / span if span > 0 else float("nan")
+
+
+def render(record: Mapping[str, Any]) -> str:
+    """The study's Markdown (from its record alone)."""
+    rows = record["rows"]
+    head = ["plant", "episode", "load", *CONTROLLERS]
+    lines = [
+        "# The half-truck's ceiling study",
+        "",
+        f"Generated by `{record['command']}` ({record['wall_time_s']:.0f} s wall time, "
+        f"load average {record['load_average_start']} at the start). Returns of the env's "
+        "default reward (higher is better) on short episodes from rest, the best fixed "
+        "(front, rear) pair found per episode, the plant's best law per strut and its "
+        "wheelbase-preview law (gains of the half-truck evaluation's tuning), the two-valve "
+        "fast MPC (20 steps, full state) with no, wheelbase or full road preview, and the "
+        "ceiling (IPOPT over the whole episode from the full-preview MPC's commands, "
+        "replayed on the exact env). `hps_gym.optimal.study.half_truck_ceiling`.",
+        "",
+        "| " + " | ".join(head) + " |",
+        "|" + "---|" * len(head),
+    ]
+    for r in rows:
+        lines.append("| " + " | ".join([r["plant"], r["episode"], r["load"],
+                                        *(f"{r[k]:.2f}" for k in CONTROLLERS)]) + " |")
+    lines += ["", "**Headroom closed** beyond the best fixed pair, (R - R_fixed) / "
+              "(R_ceiling - R_fixed), mean over the episodes with its range (n episodes):",
+              "", "| plant | controller | mean | min | max | n |", "|---|---|---|---|---|---|"]
+    for plant in sorted({r["plant"] for r in rows}, key=["paper", "field"].index):
+        prow = [r for r in rows if r["plant"] == plant]
+        for key in CONTROLLERS[2:-1]:
+            v = np.array([closed(r, key) for r in prow])
+            v = v[np.isfinite(v)]
+            lines.append(f"| {plant} | {key} | {v.mean():+.2f} | {v.min():+.2f} | "
+                         f"{v.max():+.2f} | {v.size} |")
+    lines += ["", "IPOPT per episode (status, iterations, solve time) and the MPC's median "
+              "step time:", "", "| plant | episode | load | status | iterations | solve [s] | "
+              "MPC step [ms] (none, wheelbase, full) |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        ip = r["ipopt"]
+        ms = ", ".join(f"{r[f'mpc_{p}_step_ms']:.1f}" for p in ("none", "wheelbase", "full"))
+        lines.append(f"| {r['plant']} | {r['episode']} | {r['load']} | {ip['status']} | "
+                     f"{ip['iterations']} | {ip['solve_time_s']:.0f} | {ms} |")
+    return "\n".join(lines) + "\n"
+
+
+def measure(records: Mapping[str, Mapping[str, Any]], plants: Sequence[str], jobs: int,
+            command: str) -> dict[str, Any]:
+    """The study's record: :func:`run_plant` of each plant (one process each)."""
+    from hps_gym.analysis.processes import map_plants
+
+    load = round(os.getloadavg()[0], 2)
+    t0 = time.perf_counter()
+    results = map_plants(_run, [(p, records[p]) for p in plants], jobs)
+    return {"command": command, "wall_time_s": round(time.perf_counter() - t0, 1),
+            "load_average_start": load, "rows": [r for res in results for r in res]}
+
+
+def _run(args: tuple[str, Mapping[str, Any]]) -> list[dict[str, Any]]:
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        return run_plant(*args)

@@ -1,0 +1,32 @@
+"""The half-truck's ceiling study (``hps_gym.optimal.study.half_truck_ceiling``; needs the
+optimal extra): passive, the best fixed pair, the best law and its wheelbase-preview law, the
+two-valve fast MPC with each preview, and the IPOPT ceiling on short episodes per plant.
+Writes the record (JSON) and its table (the same name, ``.md``):
+
+    NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 python scripts/half_truck_ceiling.py \
+        --gains docs/evaluation/half_truck/run.json --out docs/optimal/half_truck_ceiling.json
+"""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from hps_gym.analysis.processes import job_count
+from hps_gym.files import write_atomic
+from hps_gym.optimal.study.half_truck_ceiling import measure, render
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(prog="python scripts/half_truck_ceiling.py")
+    ap.add_argument("--gains", type=Path, required=True,
+                    help="run.json of the half-truck evaluation (its tuning records)")
+    ap.add_argument("--out", type=Path, required=True, help="the record (.json)")
+    ap.add_argument("--plants", default="paper,field")
+    args = ap.parse_args()
+    plants = [p.strip() for p in args.plants.split(",") if p.strip()]
+    records = json.loads(args.gains.read_text())["tuning"]
+    command = " ".join(["python scripts/half_truck_ceiling.py", *sys.argv[1:]])
+    record = measure(records, plants, job_count(len(plants), None), command)
+    write_atomic(args.out, json.dumps(record, indent=1) + "\n")
+    write_atomic(args.out.with_suffix(".md"), render(record))
+    print(render(record))
