@@ -142,7 +142,10 @@ def test_committed_report_is_generated_from_its_csv_files():
     summary = report.read_csv(COMMITTED / "summary.csv")
     comps = report.read_csv(COMMITTED / "comparisons.csv")
     run = json.loads((COMMITTED / "run.json").read_text())
-    assert report.markdown(summary, comps, run) == (COMMITTED / "evaluation.md").read_text()
+    from hps_gym.analysis.half_truck.job import mpc_stage
+
+    text = report.markdown(summary, comps, run, mpc_stage(COMMITTED))
+    assert text == (COMMITTED / "evaluation.md").read_text()
     header = (COMMITTED / "summary.csv").read_text().splitlines()[0].split(",")
     assert header == list(tables.SUMMARY_COLUMNS)
     assert {r["plant"] for r in summary} == {"paper", "field"}

@@ -28,7 +28,7 @@ from hps_gym.analysis.processes import job_count, map_plants
 from hps_gym.analysis.report import csv_text
 from hps_gym.files import write_atomic
 
-__all__ = ["PROG", "main", "render", "run_plant", "write"]
+__all__ = ["PROG", "main", "mpc_stage", "render", "run_plant", "write"]
 
 PROG = "hps-gym evaluate --model half_truck"
 DEFAULT_OUT = "evaluation-report/half_truck"
@@ -89,8 +89,17 @@ def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall
     write_atomic(out / "run.json", json.dumps(meta, indent=1, sort_keys=False) + "\n")
     path = out / "evaluation.md"
     write_atomic(path, report.markdown(report.parse_csv(summary), report.parse_csv(comps),
-                                       json.loads(json.dumps(meta))))
+                                       json.loads(json.dumps(meta)), mpc_stage(out)))
     return path
+
+
+def mpc_stage(out: Path) -> tuple[list[dict[str, Any]], dict[str, Any]] | None:
+    """The MPC stage's rows and record in ``out`` (``--mpc``), or None if it has not run."""
+    from hps_gym.analysis.half_truck import mpc
+
+    if not (out / mpc.EPISODES).is_file() or not (out / mpc.RUN).is_file():
+        return None
+    return mpc.read_episodes(out / mpc.EPISODES), json.loads((out / mpc.RUN).read_text())
 
 
 def render(out: str | Path) -> Path:
@@ -100,7 +109,8 @@ def render(out: str | Path) -> Path:
     path = out / "evaluation.md"
     write_atomic(path, report.markdown(report.read_csv(out / "summary.csv"),
                                        report.read_csv(out / "comparisons.csv"),
-                                       json.loads((out / "run.json").read_text())))
+                                       json.loads((out / "run.json").read_text()),
+                                       mpc_stage(out)))
     return path
 
 
@@ -172,5 +182,7 @@ def _main_mpc(args: argparse.Namespace, plants: Sequence[str], jobs: int, comman
     t0 = time.perf_counter()
     results = map_plants(mpc.run_plant, work, jobs)
     mpc.write(args.out, results, command, time.perf_counter() - t0, args.mpc_seeds)
-    print(f"MPC rows: {(Path(args.out) / mpc.EPISODES).resolve()}")
+    path = render(args.out) if (Path(args.out) / "summary.csv").is_file() else None
+    print(f"MPC rows: {(Path(args.out) / mpc.EPISODES).resolve()}"
+          + (f"; report: {path.resolve()}" if path else ""))
     return 0

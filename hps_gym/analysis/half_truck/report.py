@@ -169,10 +169,12 @@ def headline(comparisons: Sequence[Row], run: Mapping[str, Any], plant: str) -> 
             f"family, the whole truck's objective is {per}.")
 
 
-def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[str, Any]
-             ) -> str:
+def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[str, Any],
+             mpc: tuple[Sequence[Row], Mapping[str, Any]] | None = None) -> str:
     """The report's Markdown from the parsed ``summary.csv`` and ``comparisons.csv``
-    (:func:`read_csv`) and ``run.json`` (command, times, tuning records, labels)."""
+    (:func:`read_csv`) and ``run.json`` (command, times, tuning records, labels); ``mpc``:
+    the MPC stage's episode rows and record (:mod:`hps_gym.analysis.half_truck.mpc`), if
+    it ran."""
     plants = list(run["tuning"])
     labels = {**FAMILY_LABELS, "sine": f"sine (the paper's, driven at {run['sine_speed']:g} m/s)"}
     times = ", ".join(f"{p} {t[0]:.0f} s ({t[1]:.0f} s CPU)"
@@ -239,5 +241,10 @@ def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[st
                 extra = " (robustness)" if fam == "heldout" else ""
                 out += [f"### {labels[fam]}{extra}", "",
                         *_family_table(summary, plant, fam)]
-    out += ["## Regenerate", "", "```", run["command"], "```", ""]
+    if mpc is not None:
+        from hps_gym.analysis.half_truck.mpc import section
+
+        out += section(*mpc)
+    out += ["## Regenerate", "", "```", run["command"], *([mpc[1]["command"]] if mpc else []),
+            "```", ""]
     return "\n".join(out)
