@@ -2,7 +2,8 @@
 
 The training env is the native batched env through ``agents.vec_adapter`` when
 ``vec_env: batched`` and the adapter is importable (one numba call steps all
-cars), otherwise SB3's DummyVecEnv over ``gym.make``. With ``env_variants``
+cars), otherwise SB3's DummyVecEnv over ``gym.make`` (always for an
+``HPSHalfTruck-v0`` config: the adapter is the quarter car's). With ``env_variants``
 (e.g. both axles and both loads) one vector env is built per variant and they
 are concatenated (:class:`ConcatVecEnv`). Then VecMonitor (episode returns) and
 VecNormalize (as configured).
@@ -34,11 +35,11 @@ __all__ = ["ConcatVecEnv", "build_model", "make_vec_env", "normalize_kwargs",
 # --- envs -----------------------------------------------------------------------------
 
 
-def _env_fn(kwargs: dict[str, Any]) -> Callable[[], gym.Env]:
+def _env_fn(kwargs: dict[str, Any], env_id: str = ENV_ID) -> Callable[[], gym.Env]:
     def make() -> gym.Env:
         import hps_gym  # noqa: F401  (registers the env)
 
-        return gym.make(ENV_ID, **copy.deepcopy(kwargs))
+        return gym.make(env_id, **copy.deepcopy(kwargs))
 
     return make
 
@@ -52,7 +53,9 @@ def _batched(kwargs: dict[str, Any], n: int) -> VecEnv | None:
     return vec_adapter.make_sb3_vec_env(n, n_threads=1, **copy.deepcopy(kwargs))
 
 
-def _one_vec_env(kwargs: dict[str, Any], n: int, kind: str) -> VecEnv:
+def _one_vec_env(kwargs: dict[str, Any], n: int, kind: str, env_id: str = ENV_ID) -> VecEnv:
+    if env_id != ENV_ID:  # the batched adapter is the quarter car's
+        return DummyVecEnv([_env_fn(kwargs, env_id) for _ in range(n)])
     if kind == "batched":
         venv = _batched(kwargs, n)
         if venv is not None:
@@ -77,7 +80,7 @@ def make_vec_env(cfg: TrainConfig, seed: int, n_envs: int | None = None,
     n = cfg.n_envs if n_envs is None else n_envs
     variants = variant_kwargs(cfg)
     per = max(1, n // len(variants))
-    parts = [_one_vec_env(kw, per, kind or cfg.vec_env) for kw in variants]
+    parts = [_one_vec_env(kw, per, kind or cfg.vec_env, cfg.env_id) for kw in variants]
     if cfg.residual:  # the law runs inside each variant's env, on its raw observations
         from .residual import ResidualVecEnv, residual_law
 

@@ -92,8 +92,28 @@ OBSERVATION_KEYS = ("observation", "preview", "strut_pressure", "velocity_filter
 ``"suite"`` validation takes from the training config."""
 
 
+HALF_TRUCK_OBSERVATION_KEYS = ("preview", "wheelbase_preview", "strut_pressure",
+                               "velocity_filter_tau")
+"""The half-truck's env keywords that set what a policy observes (the ones its validation
+takes from the training config)."""
+
+
+def half_truck_scenarios(env_kwargs: dict[str, Any], plants: Sequence[str] = ("paper", "field"),
+                         seeds: int = 2) -> list[dict[str, Any]]:
+    """The half-truck's validation roads (:func:`hps_gym.analysis.half_truck.scenarios.
+    validation`, the roads its best law is chosen on) as HPSHalfTruck-v0 keywords, one
+    mapping per episode: each plant and payload, the default reward and truck, and the
+    :data:`HALF_TRUCK_OBSERVATION_KEYS` of ``env_kwargs``."""
+    from hps_gym.analysis.half_truck.scenarios import validation
+
+    obs = {k: v for k, v in env_kwargs.items() if k in HALF_TRUCK_OBSERVATION_KEYS}
+    return [{**obs, "plant": plant, "load": s.load, "duration": s.duration,
+             "road": dict(s.road)} for plant in plants for s in validation(seeds)]
+
+
 def validation_scenarios(variants: list[dict[str, Any]], which: str = "validation",
-                         env_kwargs: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+                         env_kwargs: dict[str, Any] | None = None,
+                         env_id: str = "HPSQuarterCar-v0") -> list[dict[str, Any]]:
     """Env keywords of each validation episode.
 
     Args:
@@ -105,7 +125,15 @@ def validation_scenarios(variants: list[dict[str, Any]], which: str = "validatio
             plant parameters; only the :data:`OBSERVATION_KEYS` of ``env_kwargs`` are kept);
             ``"suite_paper"`` / ``"suite_field"``: that plant's half of it.
         env_kwargs: The config's common env keywords (for ``"suite"``).
+        env_id: The env; ``HPSHalfTruck-v0``: ``"suite"`` (``"suite_<plant>"``) is the
+            half-truck's validation split (:func:`half_truck_scenarios`).
     """
+    if env_id == "HPSHalfTruck-v0":
+        if not which.startswith("suite"):
+            raise ValueError(f"eval.scenarios={which!r}: a half-truck config validates on "
+                             "'suite', 'suite_paper' or 'suite_field'")
+        plants = ("paper", "field") if which == "suite" else (which[len("suite_"):],)
+        return half_truck_scenarios(env_kwargs or {}, plants)
     if which == "suite":
         return suite_scenarios(env_kwargs or {})
     if which.startswith("suite_"):  # one plant's part of the split (a specialist)
@@ -130,13 +158,16 @@ def objective_score(reward: np.ndarray, passive: np.ndarray) -> np.ndarray:
 
 
 def rollout_metrics(scenarios: list[dict[str, Any]], act: Callable[[np.ndarray], np.ndarray],
-                    seed: int = 0) -> dict[str, np.ndarray]:
+                    seed: int = 0, env_id: str = "HPSQuarterCar-v0") -> dict[str, np.ndarray]:
     """Run one episode per scenario, all envs in lockstep, and measure it.
 
     Args:
         scenarios: Env keywords per episode (each with a fixed ``road``).
         act: Batch of raw observations (n, obs_dim) -> actions (n, 1).
         seed: Reset seed of every env (the roads are fixed; this seeds sensor noise).
+        env_id: The env (``HPSHalfTruck-v0``: ``act`` returns (n, 2); comfort is the
+            seat's Wk, the tire load the RMS over both axles and the stop time either
+            axle's).
 
     Returns:
         Per-scenario arrays: ``reward`` (episode return), ``wk_rms`` [m/s^2],
@@ -146,6 +177,8 @@ def rollout_metrics(scenarios: list[dict[str, Any]], act: Callable[[np.ndarray],
 
     import hps_gym  # noqa: F401
 
+    if env_id == "HPSHalfTruck-v0":
+        return _half_truck_metrics([gym.make(env_id, **kw) for kw in scenarios], act, seed)
     envs = [gym.make("HPSQuarterCar-v0", **kw) for kw in scenarios]
     n = len(envs)
     obs = np.stack([e.reset(seed=seed)[0] for e in envs])
@@ -163,6 +196,33 @@ def rollout_metrics(scenarios: list[dict[str, Any]], act: Callable[[np.ndarray],
             aw2[i] += info["body_acc_weighted_ms"]
             ft2[i] += info["tire_force"] ** 2
             stop[i] += dt[i] * (info["stop_force"] != 0.0)
+            steps[i] += 1
+            done[i] = term or trunc
+    for env in envs:
+        env.close()
+    return {"reward": ret, "wk_rms": np.sqrt(aw2 / steps), "tire_rms": np.sqrt(ft2 / steps),
+            "stop_time": stop}
+
+
+def _half_truck_metrics(envs: list[Any], act: Callable[[np.ndarray], np.ndarray],
+                        seed: int) -> dict[str, np.ndarray]:
+    """:func:`rollout_metrics` of half-truck envs (their info keys; two actions each)."""
+    n = len(envs)
+    obs = np.stack([e.reset(seed=seed)[0] for e in envs])
+    done = np.zeros(n, bool)
+    ret, aw2, ft2, stop, steps = (np.zeros(n) for _ in range(5))
+    dt = np.array([e.unwrapped.dt for e in envs])
+    while not done.all():
+        actions = np.asarray(act(obs), dtype=np.float32).reshape(n, -1)
+        for i, env in enumerate(envs):
+            if done[i]:
+                continue
+            o, r, term, trunc, info = env.step(actions[i])
+            obs[i] = o
+            ret[i] += r
+            aw2[i] += info["seat_acc_weighted_ms"]
+            ft2[i] += 0.5 * (info["tire_force_front"] ** 2 + info["tire_force_rear"] ** 2)
+            stop[i] += dt[i] * (info["stop_force_front"] != 0.0 or info["stop_force_rear"] != 0.0)
             steps[i] += 1
             done[i] = term or trunc
     for env in envs:
@@ -199,14 +259,18 @@ class TrainingCallback(BaseCallback):
         on_validation: Functions called with a copy of each validation row (the
             curves.csv row), after the best model is kept; an exception they raise
             (e.g. ``optuna.TrialPruned``) stops the training.
+        echo: A progress line on stderr at every validation.
+        env_id: The env of ``scenarios`` (:func:`rollout_metrics`).
     """
 
     def __init__(self, run_dir: Path, scenarios: list[dict[str, Any]], eval_freq: int,
                  checkpoint_freq: int, save_checkpoint: Callable[[str], None],
                  wall_offset: float = 0.0, deterministic: bool = True,
                  best_reward: float = -math.inf,
-                 on_validation: Sequence[ValidationHook] = (), echo: bool = False) -> None:
+                 on_validation: Sequence[ValidationHook] = (), echo: bool = False,
+                 env_id: str = "HPSQuarterCar-v0") -> None:
         super().__init__()
+        self.env_id = env_id
         self.run_dir = Path(run_dir)
         self.scenarios = scenarios
         self.eval_freq = eval_freq
@@ -236,7 +300,13 @@ class TrainingCallback(BaseCallback):
         self._t0 = time.perf_counter()
         self._step0 = self.num_timesteps
         self._last_eval = self._last_ckpt = self.num_timesteps
-        self.passive = rollout_metrics(self.scenarios, passive_act)
+        if self.env_id == "HPSQuarterCar-v0":
+            self.passive = rollout_metrics(self.scenarios, passive_act)
+        else:
+            width = int(np.prod(self.model.action_space.shape))
+            self.passive = rollout_metrics(
+                self.scenarios, lambda obs: np.zeros((obs.shape[0], width), np.float32),
+                env_id=self.env_id)
         if self.num_timesteps == 0:
             self.evaluate()
 
@@ -276,7 +346,7 @@ class TrainingCallback(BaseCallback):
         objective: :func:`objective_score` against the passive strut, per episode)."""
         assert self.passive is not None
         self._stack = _frame_stack(self.model)
-        m = rollout_metrics(self.scenarios, self.act)
+        m = rollout_metrics(self.scenarios, self.act, env_id=self.env_id)
         p = self.passive
         row = {
             "timesteps": int(self.num_timesteps),

@@ -1,4 +1,4 @@
-"""``hps-gym train``: train an SB3 agent on HPSQuarterCar-v0 from a configs/ file.
+"""``hps-gym train``: train an SB3 agent on HPSQuarterCar-v0 or HPSHalfTruck-v0 from a config.
 
 Usage::
 
@@ -49,7 +49,7 @@ import yaml
 
 from hps_gym.cli import plain
 
-from .config import ConfigError, TrainConfig, load_config, variant_kwargs
+from .config import ENV_ID, ConfigError, TrainConfig, load_config, variant_kwargs
 
 __all__ = ["main", "parse_args", "train"]
 
@@ -301,11 +301,12 @@ def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool 
         model = build_model(cfg, venv, seed=cfg.seed)
     model.set_logger(_logger(run_dir, cfg))
     ckpt.model = model
-    scenarios = validation_scenarios(variant_kwargs(cfg), cfg.eval["scenarios"], cfg.env_kwargs)
+    scenarios = validation_scenarios(variant_kwargs(cfg), cfg.eval["scenarios"], cfg.env_kwargs,
+                                     env_id=cfg.env_id)
     callback = TrainingCallback(run_dir, scenarios, cfg.eval["freq"], cfg.checkpoint_freq, ckpt,
                                 wall_offset=wall0, deterministic=cfg.eval["deterministic"],
                                 best_reward=best0, on_validation=callbacks,
-                                echo=echo and not progress)
+                                echo=echo and not progress, env_id=cfg.env_id)
     if cfg.residual:
         from .residual import residual_law
 
@@ -357,6 +358,8 @@ def finish(run_dir: Path, cfg: TrainConfig, model: Any, callback: Any,
         else ""
     meta = {"name": f"{cfg.algo}", "algo": cfg.algo, "seed": cfg.seed, "command": command,
             "training": summary, "config": cfg.to_dict()}
+    if cfg.env_id != ENV_ID:  # a quarter-car agent's file names no env (the default)
+        meta["env_id"] = cfg.env_id
     if cfg.residual:  # the export computes the law itself (agents.pretrained)
         meta["residual"] = {k: cfg.residual[k] for k in ("law", "scale", "gains")}
     export_policy(best_model, best_norm, run_dir / "export", shipped_env_kwargs(cfg), meta,

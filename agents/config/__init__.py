@@ -1,6 +1,8 @@
 """Training configurations: zoo-style YAML, strictly validated, no ``eval``.
 
-A config file is keyed by env id, in the manner of rl-baselines3-zoo::
+A config file is keyed by env id (``HPSQuarterCar-v0``, or ``HPSHalfTruck-v0``: a
+:class:`HalfTruckTrainConfig`, its env keywords the half-truck's), in the manner of
+rl-baselines3-zoo::
 
     HPSQuarterCar-v0:
       algo: ppo
@@ -47,6 +49,7 @@ from .files import (
     config_names,
     config_path,
     config_root,
+    read_config,
     read_yaml,
 )
 from .loading import load_config
@@ -59,8 +62,24 @@ from .sb3_kwargs import (
     SCHEDULED,
     SCHEDULES,
 )
-from .schema import ALGOS, ENV_ID, ON_POLICY, VEC_ENVS, ConfigError, TrainConfig
-from .validate import EVAL_KEYS, EVAL_SCENARIOS, NORMALIZE_KEYS, validate
+from .schema import (
+    ALGOS,
+    ENV_ID,
+    ENV_IDS,
+    HALF_TRUCK_ENV_ID,
+    ON_POLICY,
+    VEC_ENVS,
+    ConfigError,
+    HalfTruckTrainConfig,
+    TrainConfig,
+)
+from .validate import (
+    EVAL_KEYS,
+    EVAL_SCENARIOS,
+    HALF_TRUCK_EVAL_SCENARIOS,
+    NORMALIZE_KEYS,
+    validate,
+)
 from .values import coerce_numbers
 from .variants import RANDOMIZE_DEFAULTS, RANDOMIZE_KEYS, randomized_variants, variant_kwargs
 
@@ -72,9 +91,13 @@ __all__ = [
     "CONFIG_SUFFIXES",
     "ConfigError",
     "ENV_ID",
+    "ENV_IDS",
     "EVAL_KEYS",
     "EVAL_SCENARIOS",
     "FORBIDDEN_HYPER",
+    "HALF_TRUCK_ENV_ID",
+    "HALF_TRUCK_EVAL_SCENARIOS",
+    "HalfTruckTrainConfig",
     "INSTALLED_NAME",
     "NORMALIZE_KEYS",
     "ON_POLICY",
@@ -93,6 +116,7 @@ __all__ = [
     "load_config",
     "parse_override",
     "randomized_variants",
+    "read_config",
     "read_yaml",
     "validate",
     "variant_kwargs",

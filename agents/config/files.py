@@ -4,7 +4,8 @@ A config is given by path or by name: a bare name (``"ppo"``, ``"search/ppo"``)
 is a file shipped in the repository's ``configs/`` folder, installed as the
 package ``hps_gym_agents.configs`` (:func:`config_root`, :func:`config_path`,
 :func:`config_names`). A file is a mapping keyed by the env id
-(:data:`~agents.config.schema.ENV_ID`); :func:`read_yaml` returns that entry.
+(:data:`~agents.config.schema.ENV_IDS`); :func:`read_config` returns it and that entry,
+:func:`read_yaml` the entry of a quarter-car file.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from typing import Any
 
 import yaml
 
-from .schema import ENV_ID, ConfigError
+from .schema import ENV_ID, ENV_IDS, ConfigError
 from .values import coerce_numbers
 
 INSTALLED_NAME = "hps_gym_agents"
@@ -95,19 +96,38 @@ def config_path(config: str | Path, folder: str = "") -> Path:
     return file
 
 
+def read_config(path: str | Path) -> tuple[str, dict[str, Any]]:
+    """Read a config file: its env id (one of :data:`~agents.config.schema.ENV_IDS`) and
+    that entry (plain data).
+
+    Raises:
+        ConfigError: the file is not a mapping, has an unknown env id key (named, with
+            the valid ones) or more than one, or its entry is not a mapping.
+    """
+    with open(path, encoding="utf-8") as fh:
+        data = yaml.safe_load(fh)
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: a config file must be a mapping keyed by env id")
+    unknown = sorted(set(data) - set(ENV_IDS))
+    if unknown:
+        raise ConfigError(f"{path}: unknown env id key(s) {unknown}; expected one of "
+                          f"{list(ENV_IDS)}")
+    if len(data) != 1:
+        raise ConfigError(f"{path}: one env id key (one of {list(ENV_IDS)}); got "
+                          f"{sorted(data) or 'none'}")
+    (env_id, entry), = data.items()
+    if not isinstance(entry, dict):
+        raise ConfigError(f"{path}: no mapping under {env_id!r}")
+    return env_id, coerce_numbers(entry)
+
+
 def read_yaml(path: str | Path) -> dict[str, Any]:
     """Read a config file and return its ``HPSQuarterCar-v0`` entry (plain data).
 
     Raises:
         ConfigError: the file has no entry for the env id or is not a mapping.
     """
-    with open(path, encoding="utf-8") as fh:
-        data = yaml.safe_load(fh)
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: a config file must be a mapping keyed by env id")
-    unknown = sorted(set(data) - {ENV_ID})
-    if unknown:
-        raise ConfigError(f"{path}: unknown env id key(s) {unknown}; expected {ENV_ID!r}")
-    if ENV_ID not in data or not isinstance(data[ENV_ID], dict):
-        raise ConfigError(f"{path}: no mapping under {ENV_ID!r}")
-    return coerce_numbers(data[ENV_ID])
+    env_id, entry = read_config(path)
+    if env_id != ENV_ID:
+        raise ConfigError(f"{path}: no mapping under {ENV_ID!r} (a {env_id} config)")
+    return entry

@@ -12,10 +12,16 @@ from __future__ import annotations
 import copy
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 ENV_ID = "HPSQuarterCar-v0"
-"""The env id the configs are keyed by."""
+"""The env id the configs are keyed by (the quarter car's, the default)."""
+
+HALF_TRUCK_ENV_ID = "HPSHalfTruck-v0"
+"""The half-truck's env id: a config keyed by it is a :class:`HalfTruckTrainConfig`."""
+
+ENV_IDS = (ENV_ID, HALF_TRUCK_ENV_ID)
+"""Every env id a config file may be keyed by."""
 
 ALGOS: dict[str, str] = {"ppo": "PPO", "a2c": "A2C", "sac": "SAC", "td3": "TD3", "ddpg": "DDPG"}
 """Supported algorithms: config name -> stable_baselines3 class name."""
@@ -34,6 +40,9 @@ class ConfigError(ValueError):
 @dataclass
 class TrainConfig:
     """A resolved training configuration (one env id entry of a config file)."""
+
+    env_id: ClassVar[str] = ENV_ID
+    """The env trained on (not a field: the entry's key in a file)."""
 
     algo: str
     """Algorithm name, one of :data:`ALGOS`."""
@@ -108,4 +117,15 @@ class TrainConfig:
 
     def to_file_dict(self) -> dict[str, Any]:
         """The config as a file keyed by env id (loadable by :func:`load_config`)."""
-        return {ENV_ID: self.to_dict()}
+        return {self.env_id: self.to_dict()}
+
+
+@dataclass
+class HalfTruckTrainConfig(TrainConfig):
+    """A training config of HPSHalfTruck-v0: the same fields, ``env_kwargs`` and
+    ``env_variants`` being keywords of :class:`hps_gym.half_truck.config.HalfTruckConfig`
+    (``benchmark_env``: :func:`hps_gym.analysis.half_truck.scenarios.training_env_kwargs`;
+    ``eval.scenarios``: the half-truck's validation roads). No ``randomize`` and no
+    ``residual`` (quarter-car only)."""
+
+    env_id: ClassVar[str] = HALF_TRUCK_ENV_ID

@@ -15,7 +15,15 @@ from collections.abc import Mapping
 from typing import Any
 
 from .sb3_kwargs import check_hyper, check_policy_kwargs
-from .schema import ALGOS, VEC_ENVS, ConfigError, TrainConfig
+from .schema import (
+    ALGOS,
+    ENV_ID,
+    HALF_TRUCK_ENV_ID,
+    VEC_ENVS,
+    ConfigError,
+    HalfTruckTrainConfig,
+    TrainConfig,
+)
 from .values import integer, mapping
 from .variants import check_env_kwargs, check_randomize, check_variants
 
@@ -28,12 +36,21 @@ EVAL_KEYS = ("freq", "n_episodes_per_scenario", "deterministic", "scenarios")
 EVAL_SCENARIOS = ("validation", "validation_small", "suite", "suite_paper", "suite_field")
 """Validation sets (:func:`agents.callbacks.validation_scenarios`)."""
 
+HALF_TRUCK_EVAL_SCENARIOS = ("suite", "suite_paper", "suite_field")
+"""The validation sets of a half-truck config: the half-truck's validation roads
+(:func:`hps_gym.analysis.half_truck.scenarios.validation`), both plants or one."""
 
-def validate(entry: Mapping[str, Any]) -> TrainConfig:
+HALF_TRUCK_EXCLUDED = ("randomize", "residual")
+"""Keys a half-truck config may not set (quarter-car only)."""
+
+
+def validate(entry: Mapping[str, Any], env_id: str = ENV_ID) -> TrainConfig:
     """Validate one env id entry and return the :class:`TrainConfig`.
 
     Args:
         entry: The entry's keys (plain data, as read from a file and overridden).
+        env_id: The entry's env: ``HPSQuarterCar-v0`` or ``HPSHalfTruck-v0`` (a
+            :class:`~agents.config.schema.HalfTruckTrainConfig`).
 
     Returns:
         The config, every field checked and completed with its defaults.
@@ -51,7 +68,16 @@ def validate(entry: Mapping[str, Any]) -> TrainConfig:
     algo = str(entry["algo"]).lower()
     if algo not in ALGOS:
         raise ConfigError(f"algo={entry['algo']!r} is not one of {sorted(ALGOS)}")
-    cfg = TrainConfig(algo=algo, **{k: v for k, v in entry.items() if k != "algo"})
+    half = env_id == HALF_TRUCK_ENV_ID
+    if not half and env_id != ENV_ID:
+        raise ConfigError(f"env id {env_id!r} is not one of {[ENV_ID, HALF_TRUCK_ENV_ID]}")
+    if half:
+        taken = [k for k in HALF_TRUCK_EXCLUDED if entry.get(k)]
+        if taken:
+            raise ConfigError(f"{taken} are quarter-car only: not allowed in a "
+                              f"{HALF_TRUCK_ENV_ID} config")
+    cls = HalfTruckTrainConfig if half else TrainConfig
+    cfg = cls(algo=algo, **{k: v for k, v in entry.items() if k != "algo"})
     cfg.n_timesteps = integer("n_timesteps", cfg.n_timesteps, 1)
     cfg.n_envs = integer("n_envs", cfg.n_envs, 1)
     cfg.checkpoint_freq = integer("checkpoint_freq", cfg.checkpoint_freq, 1)
@@ -71,7 +97,7 @@ def validate(entry: Mapping[str, Any]) -> TrainConfig:
     cfg.env_variants = check_variants(cfg.env_variants, cfg.n_envs)
     cfg.randomize = check_randomize(cfg.randomize, cfg)
     check_env_kwargs(cfg)
-    cfg.eval = _check_eval(mapping("eval", cfg.eval))
+    cfg.eval = _check_eval(mapping("eval", cfg.eval), half)
     cfg.policy_kwargs = check_policy_kwargs(algo, mapping("policy_kwargs", cfg.policy_kwargs))
     cfg.hyperparameters = check_hyper(algo, mapping("hyperparameters", cfg.hyperparameters))
     cfg.residual = _check_residual(cfg)
@@ -113,9 +139,12 @@ def _expand_benchmark_env(cfg: TrainConfig) -> None:
                             ("randomize", bool(cfg.randomize))) if v]
     if taken:
         raise ConfigError(f"benchmark_env: true sets the roads and the variants; remove {taken}")
-    from hps_gym.analysis import benchmark_env_kwargs
+    if cfg.env_id == HALF_TRUCK_ENV_ID:
+        from hps_gym.analysis.half_truck.scenarios import training_env_kwargs as benchmark
+    else:
+        from hps_gym.analysis import benchmark_env_kwargs as benchmark
 
-    bench = benchmark_env_kwargs()
+    bench = benchmark()
     cfg.env_kwargs = {**cfg.env_kwargs, "road": bench["road"]}
     cfg.env_variants = [dict(v) for v in bench["variants"]
                         if plant is None or v["plant"] == plant]
@@ -139,19 +168,19 @@ def _check_normalize(value: Any) -> dict[str, Any] | bool:
     return spec
 
 
-def _check_eval(spec: dict[str, Any]) -> dict[str, Any]:
+def _check_eval(spec: dict[str, Any], half_truck: bool = False) -> dict[str, Any]:
     unknown = sorted(set(spec) - set(EVAL_KEYS))
     if unknown:
         raise ConfigError(f"unknown eval key(s) {unknown}; valid: {list(EVAL_KEYS)}")
     out = {"freq": 100_000, "n_episodes_per_scenario": 1, "deterministic": True,
-           "scenarios": "validation"}
+           "scenarios": "suite" if half_truck else "validation"}
     out.update(spec)
     out["freq"] = integer("eval.freq", out["freq"], 0)
     out["n_episodes_per_scenario"] = integer("eval.n_episodes_per_scenario",
                                              out["n_episodes_per_scenario"], 1)
     if not isinstance(out["deterministic"], bool):
         raise ConfigError(f"eval.deterministic={out['deterministic']!r} must be true or false")
-    if out["scenarios"] not in EVAL_SCENARIOS:
-        raise ConfigError(f"eval.scenarios={out['scenarios']!r} is not one of "
-                          f"{list(EVAL_SCENARIOS)}")
+    valid = HALF_TRUCK_EVAL_SCENARIOS if half_truck else EVAL_SCENARIOS
+    if out["scenarios"] not in valid:
+        raise ConfigError(f"eval.scenarios={out['scenarios']!r} is not one of {list(valid)}")
     return out

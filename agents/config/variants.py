@@ -183,7 +183,9 @@ def variant_kwargs(cfg: TrainConfig) -> list[dict[str, Any]]:
 
 
 def check_env_kwargs(cfg: TrainConfig) -> None:
-    """Validate every env variant with the env's own config class.
+    """Validate every env variant with the env's own config class
+    (:class:`~hps_gym.envs.config.EnvConfig`, or a half-truck config's
+    :class:`~hps_gym.half_truck.config.HalfTruckConfig`).
 
     Args:
         cfg: The config, with ``env_variants`` and ``randomize`` already checked.
@@ -192,11 +194,15 @@ def check_env_kwargs(cfg: TrainConfig) -> None:
         ConfigError: the env refuses a variant's keywords (the variant named).
     """
     from hps_gym.envs.config import EnvConfig
+    from hps_gym.half_truck.config import HalfTruckConfig
 
+    from .schema import HALF_TRUCK_ENV_ID
+
+    config_class = HalfTruckConfig if cfg.env_id == HALF_TRUCK_ENV_ID else EnvConfig
     for k, kwargs in enumerate(variant_kwargs(cfg)):
         where = "env_kwargs" if not (cfg.env_variants or cfg.randomize) else \
             f"env_kwargs + {'randomize plant' if cfg.randomize else 'env_variants'}[{k}]"
         try:
-            EnvConfig.coerce(kwargs)
+            config_class.coerce(kwargs)
         except ValueError as err:
             raise ConfigError(f"{where}: {err}") from None

@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Iterable
+from typing import Any
 
 from hps_gym.analysis import suite
 from hps_gym.analysis.suite import Scenario
 
-__all__ = ["AXLE", "SINE_SPEED", "as_truck", "evaluation", "heldout", "training", "validation"]
+__all__ = ["AXLE", "SINE_SPEED", "TRAINING_VARIANTS", "as_truck", "evaluation", "heldout",
+           "training", "training_env_kwargs", "training_roads", "validation"]
 
 AXLE = "truck"
 """The ``axle`` of every half-truck scenario (both axles at once)."""
@@ -65,3 +67,36 @@ def heldout(seeds: int | None = None) -> list[Scenario]:
     """The ``heldout`` family (:func:`hps_gym.analysis.suite.heldout_scenarios`: 4 roads x
     full, empty, mid payload x seeds)."""
     return as_truck(suite.heldout_scenarios(seeds=seeds))
+
+
+TRAINING_VARIANTS: tuple[dict[str, str], ...] = tuple(
+    {"plant": plant, "load": load} for plant in ("paper", "field")
+    for load in dict.fromkeys(load for _, load in suite.AXLE_LOADS))
+"""The plants and payloads of the half-truck's training env (the held-out mid payload is
+not among them): the quarter car's :data:`hps_gym.analysis.training_env.TRAINING_VARIANTS`
+without the strut."""
+
+
+def training_roads() -> dict[str, Any]:
+    """The road distribution an agent trains on: the quarter car's training roads
+    (:func:`hps_gym.analysis.training_env.training_roads`, the distribution
+    :func:`training` draws from, none of them a validation, evaluation or held-out
+    road) with its sines by frequency driven at :data:`SINE_SPEED`, as :func:`as_truck`
+    drives them."""
+    from hps_gym.analysis.training_env import training_roads as qc_roads
+
+    spec = qc_roads()
+    roads = []
+    for road in spec["roads"]:
+        road = dict(road)
+        if road.get("type") == "sine" and not road.get("speed"):
+            road["speed"] = SINE_SPEED
+        roads.append(road)
+    return {**spec, "roads": roads}
+
+
+def training_env_kwargs() -> dict[str, Any]:
+    """The half-truck's training env (``benchmark_env: true`` of an ``HPSHalfTruck-v0``
+    training config): ``road`` (:func:`training_roads`) and ``variants``
+    (:data:`TRAINING_VARIANTS`, one env per variant; the default reward)."""
+    return {"road": training_roads(), "variants": [dict(v) for v in TRAINING_VARIANTS]}
