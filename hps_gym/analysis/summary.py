@@ -40,7 +40,7 @@ from hps_gym.analysis.metrics import KINDS
 from hps_gym.analysis.suite import FAMILIES
 
 __all__ = ["FAMILY_ORDER", "LATER_COLUMNS", "SUMMARY_COLUMNS", "apply_sign_rule", "curves",
-           "frontier_inside", "strata", "summarise"]
+           "frontier_estimate", "frontier_inside", "strata", "summarise"]
 
 Row = Mapping[str, Any]
 REFERENCE = "passive"
@@ -103,6 +103,9 @@ def _seed_point(rows: Sequence[Row], controller: str, cases: Sequence[str]
 def curves(rows: Sequence[Row]) -> dict[tuple[str, str], list[dict[str, Any]]]:
     """The passive curve per (plant, family): one point per swept opening.
 
+    A sweep row's ``diameter`` is its opening: a diameter [m] (the quarter car), or any
+    sortable value, e.g. the half-truck's (front, rear) pair of diameters.
+
     Each point: ``diameter`` [m], ``inside`` (an opening the valve can make), ``dlc`` and
     ``wk`` (geometric-mean ratios to the paper's strut, means over seeds), ``stops``
     [s per episode], ``objective`` [%] (NaN past the range) and ``per_seed``
@@ -120,7 +123,7 @@ def curves(rows: Sequence[Row]) -> dict[tuple[str, str], list[dict[str, Any]]]:
                 continue  # the frontier is a property of one family's roads
             pts = []
             for d in sorted({r["diameter"] for r in sweep}):
-                key = f"sweep {d:.6g}"
+                key = f"sweep {d!r}"
                 sub = [{**r, "controller": key} for r in sweep if r["diameter"] == d]
                 both = base + sub
                 seeds = _seed_point(both, key, cases)
@@ -134,6 +137,22 @@ def curves(rows: Sequence[Row]) -> dict[tuple[str, str], list[dict[str, Any]]]:
                             "per_seed": {s: v[:2] for s, v in seeds.items()}})
             out[(plant, fam)] = pts
     return out
+
+
+def frontier_estimate(rows: Sequence[Row], controller: str, cases: Sequence[str],
+                      points: Sequence[Mapping[str, Any]]) -> st.Estimate:
+    """A controller's frontier gain [%] over ``cases`` against the sweep's ``points``
+    (one (plant, family) curve of :func:`curves`): per seed, its Wk RMS against the
+    frontier at its own tire load (:func:`hps_gym.analysis.frontier.frontier_gain`), with
+    the interval over seeds.
+
+    Args:
+        rows: Episode rows of one plant: the controller and the passive reference.
+        controller: The controller's key.
+        cases: The cases the point averages over (those the curve was swept on).
+        points: The curve.
+    """
+    return _frontier_estimate(points, _seed_point(rows, controller, cases))
 
 
 def _frontier_estimate(points: Sequence[Mapping[str, Any]],

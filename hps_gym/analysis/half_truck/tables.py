@@ -29,7 +29,7 @@ from hps_gym.analysis.suite import FAMILIES
 
 __all__ = ["COMPARISON_COLUMNS", "EXTRA_COLUMNS", "PREVIEW_METRICS", "SUMMARY_COLUMNS",
            "WITHHELD", "apply_sign_rule", "comparison_rows", "rear_objective_pair",
-           "summary_rows"]
+           "summary_columns", "summary_rows"]
 
 Row = Mapping[str, Any]
 REFERENCE = qs.REFERENCE
@@ -45,7 +45,17 @@ EXTRA_COLUMNS: tuple[str, ...] = (
 FRONTIER = ("frontier_gain", "frontier_gain_lo", "frontier_gain_hi")
 SUMMARY_COLUMNS: tuple[str, ...] = (
     *(c for c in qs.SUMMARY_COLUMNS if c not in FRONTIER), "n_used", *EXTRA_COLUMNS)
-"""Columns of the half-truck's ``summary.csv``, in order."""
+"""Columns of the half-truck's ``summary.csv``, in order (then, when the job ran the
+fixed-opening sweep, :data:`hps_gym.analysis.half_truck.frontier.FRONTIER_COLUMNS`:
+:func:`summary_columns`)."""
+
+
+def summary_columns(frontier: bool) -> tuple[str, ...]:
+    """``summary.csv``'s columns: :data:`SUMMARY_COLUMNS`, then the frontier columns when
+    the job ran the sweep (``frontier``)."""
+    from hps_gym.analysis.half_truck.frontier import FRONTIER_COLUMNS
+
+    return (*SUMMARY_COLUMNS, *FRONTIER_COLUMNS) if frontier else SUMMARY_COLUMNS
 COMPARISON_COLUMNS = ("plant", "family", "controller", "versus", "metric", "unit",
                       "difference", "difference_lo", "difference_hi", "n", "verdict")
 """Columns of the half-truck's ``comparisons.csv``."""
@@ -74,8 +84,17 @@ def rear_objective_pair(r: Row, ref: Row) -> float:
     return 100.0 * (rear_return(r) - rear_return(ref)) / abs(rear_return(ref))
 
 
-def summary_rows(rows: Sequence[Row]) -> list[dict[str, Any]]:
-    """One row per controller, plant and family (:data:`SUMMARY_COLUMNS`)."""
+def summary_rows(rows: Sequence[Row], frontier: Mapping[tuple[str, str, str], st.Estimate]
+                 | None = None) -> list[dict[str, Any]]:
+    """One row per controller, plant and family (:data:`SUMMARY_COLUMNS`).
+
+    Args:
+        rows: Episode rows of every plant (the evaluation and held-out families).
+        frontier: (controller, plant, family) -> its frontier gain on that family's
+            training roads (:func:`hps_gym.analysis.half_truck.frontier.frontier_gains`);
+            given, every row gets the frontier columns (NaN where there is none: the
+            ``heldout`` and ``all`` rows).
+    """
     table, _ = qs.summarise(rows)
     for out in table:
         prow = [r for r in rows if r["plant"] == out["plant"]]
@@ -87,6 +106,12 @@ def summary_rows(rows: Sequence[Row]) -> list[dict[str, Any]]:
             out[col], out[f"{col}_lo"], out[f"{col}_hi"] = e
         e = st.estimate(prow, out["controller"], REFERENCE, rear_objective_pair, cases)
         out["rear_objective"], out["rear_objective_lo"], out["rear_objective_hi"] = e
+        if frontier is not None:
+            g = frontier.get((out["controller"], out["plant"], out["family"]))
+            g = g if g is not None else st.Estimate(math.nan, math.nan, math.nan, 0)
+            out["frontier_gain"], out["frontier_gain_lo"], out["frontier_gain_hi"] = \
+                g.mean, g.low, g.high
+            out["frontier_n"] = g.n
     qs.apply_sign_rule(table, [col for col, _ in RATIO_EXTRAS])
     return table
 
