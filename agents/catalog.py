@@ -25,6 +25,8 @@ def _agent_line(name: str) -> str:
     best = training.get("best") or {}
     wk = (training.get("final") or {}).get("val_wk_ratio")
     parts = [str(meta.get("algo", "?")).upper(), f"seed {meta.get('seed', '?')}"]
+    if meta.get("env_id"):  # a quarter-car agent's file names no env
+        parts.insert(0, str(meta["env_id"]))
     if steps:
         parts.append(f"{steps:,} steps")
     if best.get("val_objective") is not None:

@@ -90,7 +90,8 @@ def test_shipped_half_truck_agent_predicts_two_deterministic_actions():
     assert state is None and a1.shape == (2,) and a1.dtype == np.float32
     assert np.array_equal(a1, a2) and np.all(np.abs(a1) <= 1.0)
     batch, _ = agent.predict(np.stack([obs, obs]))
-    assert batch.shape == (2, 2) and np.array_equal(batch[0], a1)
+    assert batch.shape == (2, 2) and np.array_equal(batch[0], batch[1])
+    np.testing.assert_allclose(batch[0], a1, rtol=1e-5)  # a batched matmul: last-bit rounding
     env.step(a1)
 
 

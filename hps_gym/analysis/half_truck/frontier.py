@@ -14,8 +14,9 @@ A controller's frontier gain, 100 (y_c / F(x_c) - 1) [%] (negative: more comfort
 every fixed pair with the same road holding), needs its point on the same roads: the job
 runs every controller over the training roads too (:func:`frontier_gains`), and
 ``summary.csv``'s frontier columns of a family are that family's gain on the training
-roads (none for ``heldout`` and ``all``, as the quarter car's). No choice is made here:
-nothing is tuned on the sweep.
+roads (none for ``heldout`` and ``all``, as the quarter car's) - in-sample for the tuned
+laws and the agents, which were chosen on those roads. No choice is made here: nothing is
+tuned on the sweep.
 """
 
 from __future__ import annotations

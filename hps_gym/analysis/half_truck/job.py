@@ -3,10 +3,14 @@
 Per plant (one worker process each, forked; at most one per CPU): the choices of
 :func:`hps_gym.analysis.half_truck.tuning.tune_plant` on the training and validation
 roads, then every controller of :func:`hps_gym.analysis.half_truck.policies.policies`
-over the evaluation families and the held-out family. Writes to ``--out``:
-``summary.csv``, ``comparisons.csv`` (:mod:`hps_gym.analysis.half_truck.tables`),
-``run.json`` (the command, times and tuning records) and ``evaluation.md``, generated
-from those three files alone (:mod:`hps_gym.analysis.half_truck.report`).
+(with the agents of ``--agent``, default the shipped half-truck TD3) over the evaluation
+families and the held-out family, and (unless ``--no-frontier``) the fixed (front, rear)
+opening sweep and every controller on the training roads
+(:mod:`hps_gym.analysis.half_truck.frontier`). Writes to ``--out``: ``summary.csv``,
+``comparisons.csv`` (:mod:`hps_gym.analysis.half_truck.tables`), ``frontier.csv`` (the
+sweep's points), ``run.json`` (the command, times and tuning records) and
+``evaluation.md``, generated from the summary, comparisons and run files alone
+(:mod:`hps_gym.analysis.half_truck.report`).
 """
 
 from __future__ import annotations
@@ -21,12 +25,13 @@ from typing import Any
 
 from hps_gym.analysis import rollout as qc_rollout
 from hps_gym.analysis import suite
+from hps_gym.analysis.half_truck import frontier, report, scenarios, tables, tuning
 from hps_gym.analysis.half_truck import policies as pol
-from hps_gym.analysis.half_truck import report, scenarios, tables, tuning
 from hps_gym.analysis.half_truck.rollout import run
 from hps_gym.analysis.processes import job_count, map_plants
 from hps_gym.analysis.report import csv_text
 from hps_gym.files import write_atomic
+from hps_gym.plugins import agent_loaders
 
 __all__ = ["PROG", "main", "render", "run_plant", "write"]
 
@@ -40,20 +45,31 @@ def _log(quiet: bool) -> Any:
     return lambda msg: print(f"{PROG}: {msg}", file=sys.stderr, flush=True)
 
 
-def run_plant(args: tuple[str, int, bool]) -> dict[str, Any]:
-    """Tune and evaluate one plant (``(plant, seeds, quiet)``; in a worker or here): its
-    tuning record, policies' labels and keys, episode rows, wall and CPU time [s]."""
+def run_plant(args: tuple[Any, ...]) -> dict[str, Any]:
+    """Tune and evaluate one plant (``(plant, seeds, quiet[, agents, frontier])``; in a
+    worker or here): its tuning record, policies' labels and keys, episode rows, wall and
+    CPU time [s]; with ``frontier``, also ``train_rows``: the fixed-opening sweep
+    (:func:`hps_gym.analysis.half_truck.frontier.sweep`) and every policy on the training
+    roads, for the frontier gains."""
     from threadpoolctl import threadpool_limits
 
-    plant, seeds, quiet = args
+    plant, seeds, quiet = args[:3]
+    agents, with_frontier = (tuple(args[3]), bool(args[4])) if len(args) > 3 else ((), False)
     t0, c0 = time.perf_counter(), time.process_time()
     # a policy's small matrix products are far slower on a thread pool than on one thread
     with threadpool_limits(limits=1):
         record = tuning.tune_plant(plant, _log(quiet))
-        pols = pol.policies(record)
+        pols = pol.policies(record, agents)
         scen = [*scenarios.evaluation(seeds), *scenarios.heldout(seeds)]
         rows = run(pols, scen, plant, progress=not quiet)
-    return {"plant": plant, "record": record, "rows": rows,
+        train_rows = None
+        if with_frontier:
+            _log(quiet)(f"{plant}: the fixed-opening sweep and every controller on the "
+                        "training roads (the frontier) ...")
+            train = scenarios.training()
+            train_rows = [*frontier.sweep(plant, train, progress=not quiet),
+                          *run(pols, train, plant, progress=not quiet)]
+    return {"plant": plant, "record": record, "rows": rows, "train_rows": train_rows,
             "policies": [(p.key, p.label, p.best) for p in pols],
             "times": (time.perf_counter() - t0, time.process_time() - c0)}
 
@@ -69,7 +85,9 @@ def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall
                                for k, label, best in res["policies"]] for res in results}
     preview = {res["plant"]: (pol.preview_key(res["record"]["preview"]["base"]),
                               res["record"]["preview"]["base"]) for res in results}
-    summary = csv_text(tables.summary_rows(rows), tables.SUMMARY_COLUMNS)
+    train_rows = [r for res in results for r in (res.get("train_rows") or [])]
+    gains = frontier.frontier_gains(train_rows) if train_rows else None
+    summary = csv_text(tables.summary_rows(rows, gains), tables.summary_columns(bool(gains)))
     comps = csv_text(tables.comparison_rows(rows, policies, preview), tables.COMPARISON_COLUMNS)
     train, val = scenarios.training(), scenarios.validation()
     meta = {"command": command, "wall_time": round(wall_time, 1), "jobs": jobs, "seeds": seeds,
@@ -84,6 +102,15 @@ def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall
                        for res in results},
             "preview": preview,
             "tuning": {res["plant"]: res["record"] for res in results}}
+    if gains:
+        points = frontier.point_rows(train_rows)
+        meta["frontier"] = {"grid": list(frontier.GRID), "roads": "training",
+                            "episodes": len(train), "pairs": len(frontier.GRID) ** 2}
+        write_atomic(out / "frontier.csv", csv_text(points, frontier.POINT_COLUMNS))
+    agents = {k: label for res in results for k, label, _ in res["policies"]
+              if k.startswith(pol.AGENT_PREFIX)}
+    if agents:
+        meta["agents"] = agents
     write_atomic(out / "summary.csv", summary)
     write_atomic(out / "comparisons.csv", comps)
     write_atomic(out / "run.json", json.dumps(meta, indent=1, sort_keys=False) + "\n")
@@ -108,8 +135,10 @@ def _parse(argv: Sequence[str]) -> argparse.Namespace:
     p = argparse.ArgumentParser(
         prog=PROG, description="The half-truck section of the benchmark: passive, the best "
         "fixed openings, each law per strut and the wheelbase-preview law, tuned on the "
-        "training roads, per plant and road family with 95 % intervals; writes "
-        "OUT/evaluation.md, summary.csv, comparisons.csv and run.json.")
+        "training roads, and the half-truck agents, per plant and road family with 95 % "
+        "intervals, with the passive frontier of a fixed (front, rear) opening sweep on the "
+        "training roads; writes OUT/evaluation.md, summary.csv, comparisons.csv, "
+        "frontier.csv and run.json.")
     p.add_argument("--out", default=DEFAULT_OUT,
                    help=f"output folder (default: ./{DEFAULT_OUT}; the committed report: "
                         "docs/evaluation/half_truck)")
@@ -122,6 +151,14 @@ def _parse(argv: Sequence[str]) -> argparse.Namespace:
     p.add_argument("--jobs", type=int, default=None,
                    help="worker processes, one plant each (default: one per plant, at most "
                         "one per CPU)")
+    p.add_argument("--agent", dest="agents", action="append", default=None, metavar="SPEC",
+                   help="a half-truck agent to evaluate, by shipped name or exported folder "
+                        "(repeatable; default: " + ", ".join(pol.DEFAULT_AGENTS) + ", when "
+                        "the agents extra is installed)")
+    p.add_argument("--no-agents", action="store_true", help="no agent rows")
+    p.add_argument("--no-frontier", action="store_true",
+                   help="skip the fixed (front, rear) opening sweep on the training roads "
+                        "(no frontier columns, no frontier.csv)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     return p.parse_args(list(argv))
 
@@ -138,7 +175,13 @@ def main(argv: Sequence[str] | None = None, command: str | None = None) -> int:
         raise SystemExit(f"{PROG}: unknown plant(s) {bad or [args.plants]}; valid: "
                          f"{list(valid)}")
     jobs = job_count(len(plants), args.jobs)
-    work = [(p, args.seeds, args.quiet) for p in plants]
+    agents = () if args.no_agents else tuple(args.agents or pol.DEFAULT_AGENTS)
+    if args.agents is None and agents and not agent_loaders():
+        _log(args.quiet)("no agent loader is installed (the agents extra): no agent rows")
+        agents = ()
+    for spec in agents:  # fail before the tuning, naming the agent
+        pol.load_agent(spec)
+    work = [(p, args.seeds, args.quiet, agents, not args.no_frontier) for p in plants]
     t0 = time.perf_counter()
     results = map_plants(run_plant, work, jobs)
     path = write(args.out, results, command or " ".join([PROG, *argv]),

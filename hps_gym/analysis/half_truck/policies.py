@@ -7,18 +7,21 @@ set for both struts and both payloads, the laws scaling it with each strut's qua
 car), and :data:`PREVIEW` - a base law per strut plus the rear valve's feed-forward from
 the front axle (:class:`hps_gym.half_truck.controllers.WheelbasePreview`, gains
 ``gain`` and ``lookahead``). :func:`policies` turns a plant's tuning record
-(:mod:`hps_gym.analysis.half_truck.tuning`) into the rows the job evaluates.
+(:mod:`hps_gym.analysis.half_truck.tuning`) into the rows the job evaluates, with a row
+``agent:<name>`` per shipped half-truck agent (:func:`agent_policy`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 from hps_gym.analysis import tuning
 from hps_gym.analysis.rollout import Policy
 
-__all__ = ["KEYS", "LAWS", "PREVIEW", "law_label", "policies", "predictor", "preview_key"]
+__all__ = ["AGENT_PREFIX", "DEFAULT_AGENTS", "KEYS", "LAWS", "PREVIEW", "agent_policy",
+           "law_label", "load_agent", "policies", "predictor", "preview_key"]
 
 PREVIEW = "wheelbase_preview"
 """Key of the wheelbase-preview law in :func:`predictor` (its row is
@@ -60,6 +63,71 @@ def predictor(key: str, config: Any, gains: Mapping[str, Any],
     raise KeyError(f"unknown half-truck controller {key!r}; valid: {list(KEYS)}")
 
 
+AGENT_PREFIX = "agent:"
+"""Row key of an agent: ``agent:<name>`` (its name in ``agents.load_pretrained``)."""
+
+
+DEFAULT_AGENTS = ("half-truck-td3",)
+"""The agents the job evaluates by default: the shipped half-truck TD3
+(``agents/pretrained/half-truck-td3``, ``configs/half_truck/td3.yml``)."""
+
+
+def load_agent(spec: str, loaders: Sequence[Callable[[str], Any]] | None = None) -> Any:
+    """A half-truck agent by name or path, through the registered agent loaders
+    (:mod:`hps_gym.plugins`: the library never imports the ``agents`` package).
+
+    Args:
+        spec: A shipped agent's name (``half-truck-td3``) or an exported agent's folder.
+        loaders: ``load(spec) -> object with predict`` (default: the registered ones).
+
+    Raises:
+        ValueError: no loader could load it, or it was not trained on HPSHalfTruck-v0 (its
+            ``meta["env_id"]``).
+    """
+    from hps_gym.analysis.candidates import CandidateError, _loaders
+
+    errors = []
+    for load in (_loaders() if loaders is None else loaders):
+        try:
+            agent = load(spec)
+        except Exception as err:  # noqa: BLE001 - the next loader may know the agent
+            errors.append(f"{type(err).__name__}: {err}")
+            continue
+        env_id = (getattr(agent, "meta", None) or {}).get("env_id")
+        if env_id != "HPSHalfTruck-v0":
+            raise ValueError(f"agent {spec!r} was not trained on HPSHalfTruck-v0 (env_id "
+                             f"{env_id!r})")
+        return agent
+    raise CandidateError(f"agent {spec!r} could not be loaded: "
+                         f"{'; '.join(errors) or 'no agent loader is installed'}")
+
+
+def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = None) -> Policy:
+    """The row of a half-truck agent (:func:`load_agent`): key ``agent:<name>``, its
+    deterministic ``predict`` on the raw observations of an env that observes what it was
+    trained to (``env_kwargs``: the agent's
+    :data:`~hps_gym.analysis.half_truck.rollout.OBSERVATION_KEYS`; the reward, the truck
+    and the valve are the evaluation's).
+
+    Args:
+        spec: A shipped agent's name or an exported agent's folder.
+        loaders: As :func:`load_agent`'s.
+    """
+    from hps_gym.analysis.half_truck.rollout import OBSERVATION_KEYS
+
+    agent = load_agent(spec, loaders)
+    name = str(getattr(agent, "name", None) or Path(str(spec).rstrip("/")).name)
+    meta = getattr(agent, "meta", None) or {}
+    seen = {k: v for k, v in (getattr(agent, "env_kwargs", None) or {}).items()
+            if k in OBSERVATION_KEYS}
+    what = "; ".join(f"{k} {v}" for k, v in seen.items())
+    label = f"Agent {name} ({str(meta.get('algo', 'agent')).upper()})"
+    return Policy(f"{AGENT_PREFIX}{name}", label, lambda config: agent, env_kwargs=seen,
+                  knows="each strut's six sensors and the pitch rate" + (f"; {what}" if what
+                                                                         else ""),
+                  kind="agent", gains={})
+
+
 def preview_key(base: str) -> str:
     """The row key of the wheelbase-preview law on ``base``."""
     return f"{base}_{PREVIEW}"
@@ -79,13 +147,17 @@ def _policy(key: str, label: str, kind: str, gains: Mapping[str, Any], knows: st
                   knows=knows, kind=kind, gains=dict(gains))
 
 
-def policies(record: Mapping[str, Any]) -> list[Policy]:
+def policies(record: Mapping[str, Any], agents: Sequence[str] = (),
+             loaders: Sequence[Callable[[str], Any]] | None = None) -> list[Policy]:
     """The rows of one plant, passive first: passive, the best fixed openings, each law
-    per strut with its tuned gains, and the wheelbase-preview law on the plant's best law
-    (``Policy.best`` marks that law, chosen on the validation roads).
+    per strut with its tuned gains, the wheelbase-preview law on the plant's best law
+    (``Policy.best`` marks that law, chosen on the validation roads), then one row per
+    agent (:func:`agent_policy`).
 
     Args:
         record: The plant's tuning record (``laws``, ``best_law``, ``fixed``, ``preview``).
+        agents: Half-truck agents by name or folder (:func:`agent_policy`).
+        loaders: The agent loaders (default: the registered ones).
     """
     out = [_policy("passive", "Passive (paper's 7.5 mm, both struts)", "passive", {},
                    "nothing"),
@@ -102,4 +174,5 @@ def policies(record: Mapping[str, Any]) -> list[Policy]:
                        "as the base law, and the front strut's deflection rate where the "
                        "rear axle will be",
                        base=(base, record["laws"][base]["gains"]), row=preview_key(base)))
+    out += [agent_policy(spec, loaders) for spec in agents]
     return out

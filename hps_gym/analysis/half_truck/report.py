@@ -77,12 +77,61 @@ def _controllers(run: Mapping[str, Any]) -> list[str]:
         pv = rec["preview"]
         items.append((run["preview"][plant][0], run["labels"][plant][run["preview"][plant][0]],
                       pv["gains"], pv["objective"], pv["validation_objective"]))
+        for key, label in (run.get("agents") or {}).items():
+            items.append((key, label, {}, None, None))
         for key, label, gains, train, val in items:
             body.append([plant, f"`{key}`", label, _gains(gains),
                          "-" if train is None else f"{train:+.2f}",
                          "-" if val is None else f"{val:+.2f}"])
     return md_table(["plant", "key", "controller", "gains / openings",
                      "training objective [%]", "validation objective [%]"], body)
+
+
+def _absent(run: Mapping[str, Any]) -> list[str]:
+    """The paragraph naming what the report has no rows for."""
+    out = ["**Not yet built for the half-truck**, so absent here (no rows): the MPC with and "
+           "without wheelbase preview and the offline ceiling (the ceiling columns of the "
+           "quarter car's summary are left out of `summary.csv`)."]
+    skipped = [what for what, key in (("SB3 agents", "agents"),
+                                      ("the passive frontier (the fixed-opening sweep and "
+                                       "the frontier-gain columns)", "frontier"))
+               if not run.get(key)]
+    if skipped:
+        out.append(f"Not in this run: {' and '.join(skipped)} (`--agent`, the sweep "
+                   "unless `--no-frontier`; a run of the current command has them).")
+    return [" ".join(out), ""]
+
+
+def _agents_paragraph(run: Mapping[str, Any]) -> list[str]:
+    if not run.get("agents"):
+        return []
+    names = ", ".join(f"`{k}`" for k in run["agents"])
+    return [f"**Agents** ({names}): SB3 policies trained with `hps-gym train` on the "
+            "half-truck's training roads (both plants, full and empty; the best model chosen "
+            "on the validation roads), shipped numpy-only (`agents.load_pretrained`). Each "
+            "runs deterministically in an env that observes what it was trained to (the "
+            "reward, truck and valve are the evaluation's); its rows are paired with the "
+            "others' by road and seed, and `comparisons.csv` holds it against the best "
+            "law.", ""]
+
+
+def _frontier_paragraph(run: Mapping[str, Any]) -> list[str]:
+    fr = run.get("frontier")
+    if not fr:
+        return []
+    grid = ", ".join(f"{g:g}" for g in fr["grid"])
+    return [f"**Passive frontier**: a sweep of {fr['pairs']} fixed (front, rear) openings "
+            f"(each valve's normalised opening in {{{grid}}}; 0 is the passive 7.5 mm) over "
+            f"the {fr['roads']} roads ({fr['episodes']} episodes per plant; `frontier.csv`). "
+            "Per plant and road family, the frontier is the least seat Wk RMS a fixed pair "
+            "reaches at a dynamic tire load no larger than a controller's (the quarter "
+            "car's `hps_gym.analysis.frontier`); a controller's **frontier gain** is "
+            "100 (its Wk RMS / the frontier at its tire load - 1) [%], negative when it is "
+            "more comfortable than every fixed pair with the same road holding. It is "
+            "measured on the family's training roads (every controller is run there too), "
+            "so the evaluation roads stay unseen by the sweep; it is in-sample for the tuned "
+            "laws and the agents, which were chosen on those roads. There is none for the "
+            "held-out family and `all`.", ""]
 
 
 def _family_table(summary: Sequence[Row], plant: str, fam: str) -> list[str]:
@@ -95,6 +144,10 @@ def _family_table(summary: Sequence[Row], plant: str, fam: str) -> list[str]:
     head = ["controller", "objective [%]", "seat Wk RMS [%]", "pitch acc. [%]",
             "dyn. tire load [%]", "rear Wk RMS [%]", "rear dyn. tire load [%]",
             "rear axle's objective [%]", "stops [s]", "valve activity [1/s]"]
+    if any(math.isfinite(r.get("frontier_gain", math.nan)) for r in rows):
+        head.append("frontier gain, training roads [%]")
+        for b, r in zip(body, rows):
+            b.append(fmt(_est(r, "frontier_gain")))
     out = md_table(head, body)
     if rows:
         n = int(rows[0]["n_seeds"])
@@ -213,10 +266,7 @@ def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[st
         "0.3 m/s, 1) on the rear valve's action, its gain (in [-1, 2]; negative closes the "
         "rear valve) and look-ahead (0.03, 0.1 or 0.2 s) chosen on the training roads; the "
         "same best law without it is its paired reference.", "",
-        "**Not yet built for the half-truck**, so absent here (no rows): the MPC with and "
-        "without wheelbase preview, the offline ceiling, SB3 agents, and the passive "
-        "frontier (no fixed-opening sweep: the frontier-gain and ceiling columns of the "
-        "quarter car's summary are left out of `summary.csv`).", "",
+        *_absent(run), *_agents_paragraph(run), *_frontier_paragraph(run),
         "## Controllers", "", *_controllers(run),
     ]
     for plant in plants:

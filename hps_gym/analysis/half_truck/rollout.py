@@ -21,6 +21,7 @@ acceleration ``pitch_acc_rms`` [rad/s^2] (unweighted).
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from collections.abc import Sequence
@@ -35,7 +36,8 @@ from hps_gym.half_truck import kernels
 from hps_gym.half_truck import physics as hphys
 from hps_gym.half_truck.config import HalfTruckConfig
 
-__all__ = ["AXLES", "TERMS", "env_config", "replay", "run", "run_group"]
+__all__ = ["AXLES", "OBSERVATION_KEYS", "TERMS", "env_config", "policy_config", "replay", "run",
+           "run_group"]
 
 AXLES = ("front", "rear")
 TERMS = ("comfort", "travel", "tire_load", "chatter", "termination", "travel_front",
@@ -185,10 +187,31 @@ def _ids(s: Scenario, plant: str) -> dict[str, Any]:
             "load": s.load, "case": s.case, "seed": s.seed}
 
 
+OBSERVATION_KEYS = ("preview", "wheelbase_preview", "strut_pressure", "velocity_filter_tau")
+"""The env keywords a policy's ``env_kwargs`` may set in its episodes' env: what it
+observes (the reward, the truck and the valve stay the evaluation's)."""
+
+
+def policy_config(pol: Policy, config: HalfTruckConfig) -> HalfTruckConfig:
+    """The env a policy runs in: ``config`` with the policy's observation keywords
+    (:data:`OBSERVATION_KEYS` of ``pol.env_kwargs``, e.g. an agent's strut pressures).
+
+    Raises:
+        ValueError: ``pol.env_kwargs`` sets another key (naming it and the valid ones).
+    """
+    extra = dict(pol.env_kwargs)
+    bad = sorted(set(extra) - set(OBSERVATION_KEYS))
+    if bad:
+        raise ValueError(f"policy {pol.key!r}: env keyword(s) {bad} would change the "
+                         f"episode; a policy may set only {list(OBSERVATION_KEYS)}")
+    return dataclasses.replace(config, **extra) if extra else config
+
+
 def run(policies: Sequence[Policy], scenarios: Sequence[Scenario], plant: str,
         progress: bool = True, replay: bool = True) -> list[dict[str, Any]]:
     """Every policy over every scenario on one plant; ``policy.make(config)`` builds its
-    predictor for each env (payload and duration) it runs in.
+    predictor for each env (payload and duration) it runs in, that env observing what the
+    policy's ``env_kwargs`` ask for (:func:`policy_config`).
 
     Returns:
         One row per policy and scenario: identifiers (controller, label, plant, family,
@@ -202,7 +225,7 @@ def run(policies: Sequence[Policy], scenarios: Sequence[Scenario], plant: str,
     for k, pol in enumerate(policies, start=1):
         t1 = time.perf_counter()
         for group in groups.values():
-            config = env_config(plant, group[0].load, group[0].duration)
+            config = policy_config(pol, env_config(plant, group[0].load, group[0].duration))
             res = run_group(pol.make(config), group, config, replay)
             rows += [{"controller": pol.key, "label": pol.label, **_ids(s, plant), **r}
                      for s, r in zip(group, res)]
