@@ -32,13 +32,17 @@ def test_every_recipe_run_is_on_the_page():
 
 
 def _run(k: int):
+    from agents.pretrained import PRETRAINED_DIR
+
     runs = _runs()
     if k >= len(runs):
         pytest.skip("this recipe has no committed run")
+    if not (PRETRAINED_DIR / runs[k][0] / "agent.yml").is_file():
+        pytest.skip(f"{runs[k][0]} is not shipped")
     return runs[k]
 
 
-@pytest.mark.parametrize("run", range(3))
+@pytest.mark.parametrize("run", range(4))
 def test_shipped_agent_is_the_recorded_pick(run):
     from agents import load_pretrained
 
@@ -53,7 +57,7 @@ def test_shipped_agent_is_the_recorded_pick(run):
     assert policy.env_kwargs == config["env_kwargs"]
 
 
-@pytest.mark.parametrize("run", range(3))
+@pytest.mark.parametrize("run", range(4))
 def test_shipped_agent_describes_what_it_was_trained_on(run):
     """The evaluation's `knows` column and its held-out caveat read this description."""
     from agents import load_pretrained
@@ -73,9 +77,24 @@ def test_shipped_agent_describes_what_it_was_trained_on(run):
     assert policy.meta["trained_on"] == trained_on(load_recipe(recipe))
 
 
-def test_the_main_job_evaluates_the_sensor_students_only():
-    from agents.distill.report import DIAGNOSTIC, RUNS
+def test_the_main_job_evaluates_the_preview_sensor_students_only():
+    """The sensors-only students are not default agents of the main job: its committed
+    report was made without them."""
+    from agents.distill.report import DIAGNOSTIC, RUNS, SENSORS_ONLY
     from hps_gym.analysis.main_job import DEFAULT_AGENTS
 
     for name, _, _ in RUNS:
-        assert (name in DEFAULT_AGENTS) == (name not in DIAGNOSTIC), name
+        assert (name in DEFAULT_AGENTS) == (name not in DIAGNOSTIC | SENSORS_ONLY), name
+
+
+def test_the_pick_between_the_preview_recipes_leaves_out_the_sensors_only_runs():
+    from agents.distill.report import SENSORS_ONLY, _between
+
+    base = ROOT / "docs" / "agents" / "distill"
+    (sensors_only,) = SENSORS_ONLY
+    # the sensors-only name gets records that score above the preview run's
+    runs = [("distill-preview", base / "mpc-preview", "distill/mpc_preview"),
+            (sensors_only, base / "mpc-full", "distill/mpc_full")]
+    text = "\n".join(_between(runs))
+    assert "with preview is `distill-preview`" in text
+    assert f"`{sensors_only}` reads the sensors without road preview" in text

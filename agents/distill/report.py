@@ -27,11 +27,17 @@ ROOT = Path(__file__).resolve().parents[2]
 RUNS: tuple[tuple[str, str, str], ...] = (
     ("distill-preview", "mpc-preview", "distill/mpc_preview"),
     ("distill-preview-v2", "mpc-preview-v2", "distill/mpc_preview_v2"),
-    ("distill-full", "mpc-full", "distill/mpc_full"))
-"""(shipped agent, records folder under ``docs/agents/distill``, recipe) of each run."""
+    ("distill-full", "mpc-full", "distill/mpc_full"),
+    ("distill-sensors", "mpc-sensors", "distill/mpc_sensors"))
+"""(agent name, records folder under ``docs/agents/distill``, recipe) of each run; the
+agent is in ``agents/pretrained`` when the run was shipped."""
 DIAGNOSTIC = frozenset({"distill-full"})
 """Runs whose student reads what a truck cannot measure (the full state): they show what
 the sensors cost and take no part in the pick between the recipes."""
+SENSORS_ONLY = frozenset({"distill-sensors"})
+"""Runs whose student reads the sensors without road preview (taught by the MPC without
+preview). Their bar is the laws and the sensors-only agents, not the preview students:
+they are listed beside the pick between the preview recipes, outside it."""
 RECORDS = ROOT / "docs" / "agents" / "distill" / RUNS[0][1]
 EVALUATION = ROOT / "docs" / "evaluation"
 NAME = RUNS[0][0]
@@ -49,15 +55,30 @@ def _ceiling_csv() -> Path:
     return Path(str(resources.files("hps_gym") / "data" / "optimal" / "ceiling.csv"))
 
 
+def _shipped(name: str) -> bool:
+    from ..pretrained import PRETRAINED_DIR
+
+    return (PRETRAINED_DIR / name / "agent.yml").is_file()
+
+
+def _reads(cfg: dict[str, Any]) -> str:
+    if cfg["env_kwargs"].get("observation") == "full":
+        return "the full state"
+    return "sensors and preview" if cfg["env_kwargs"].get("preview") else "sensors, no preview"
+
+
 def _recipe(cfg: dict[str, Any]) -> list[str]:
     t, f = cfg["teacher"], cfg["fit"]
     kw = cfg["env_kwargs"]
+    road = "the road over the horizon" if t["preview"] else \
+        "the road under the tire now, predicted flat over the horizon"
+    preview = f"`preview={kw['preview']}` [s]" if kw.get("preview") else "no road preview"
     return [
         f"- **Teacher**: `hps_gym.optimal.MPC(solver=\"{t['solver']}\", preview={t['preview']}, "
-        f"horizon={t['horizon']}, iterations={t['iterations']})`: full state, the road over "
-        "the horizon, the env's own reward.",
+        f"horizon={t['horizon']}, iterations={t['iterations']})`: full state, {road}, the "
+        "env's own reward.",
         f"- **Student inputs**: `observation=\"{kw.get('observation')}\"`, "
-        f"`strut_pressure={kw.get('strut_pressure')}`, `preview={kw.get('preview')}` [s], "
+        f"`strut_pressure={kw.get('strut_pressure')}`, {preview}, "
         f"the last {cfg['frame_stack']} observations side by side.",
         f"- **Student**: an MLP {cfg['net_arch']} (ReLU, tanh output), inputs normalised "
         "with round 0's mean and variance; behaviour cloning (mean squared action error, "
@@ -140,6 +161,27 @@ def _bar(records: Path, best: dict[str, str]) -> list[str]:
     return [*out, ""]
 
 
+def _pairs(name: str, records: Path) -> list[str]:
+    """The picked round against each plant's validation-best law, paired per episode
+    (``pairs.csv``, :mod:`agents.distill.pairs`)."""
+    path = records / "pairs.csv"
+    if not path.is_file():
+        return []
+    out = ["The same comparison paired per validation episode, with its 95 % interval "
+           f"(`pairs.csv`: `python -m agents.distill.pairs --agent "
+           f"{name if _shipped(name) else '<run folder>/best'} --records "
+           f"{records.relative_to(ROOT)}`; n episodes, the struts and loads of "
+           "a road seed share its road, so n overstates the independent draws):", "",
+           "| plant | family | best law | law | picked round | difference [95 % CI] | n |",
+           "|---|---|---|---|---|---|---|"]
+    for r in _rows(path):
+        out.append(f"| {r['plant']} | {r['family']} | {r['law']} | "
+                   f"{float(r['law_objective']):+.2f} | {float(r['student_objective']):+.2f} | "
+                   f"{float(r['difference']):+.2f} [{float(r['difference_lo']):+.2f}, "
+                   f"{float(r['difference_hi']):+.2f}] | {r['n']} |")
+    return [*out, ""]
+
+
 def _evaluation(name: str, evaluation: Path) -> list[str]:
     summary, comp = evaluation / "summary.csv", evaluation / "comparisons.csv"
     key = f"agent:{name}"
@@ -217,7 +259,8 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
              f"Selection rule (fixed before any evaluation): {summary['selection_rule']}. "
              f"Picked: round {summary['best_round']}. Labelled steps: "
              f"{int(summary['labels']):,}; wall time of the run: "
-             f"{float(summary['wall_time_s']) / 60:.1f} min.", "", *_bar(records, summary["best"])]
+             f"{float(summary['wall_time_s']) / 60:.1f} min.", "", *_bar(records, summary["best"]),
+             *_pairs(name, records)]
     if step:
         lines += [f"Step of the exported policy when it was shipped (`predict` on one "
                   f"observation, numpy, {step['n']:,} steps of the labels): p50 "
@@ -232,7 +275,9 @@ def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
         return []
     best = {name: yaml.safe_load((rec / "summary.yml").read_text())["best"]
             for name, rec, _ in runs}
-    sensors = [n for n in best if n not in DIAGNOSTIC]
+    reads = {name: _reads(yaml.safe_load((rec / "config.yml").read_text()))
+             for name, rec, _ in runs}
+    sensors = [n for n in best if n not in DIAGNOSTIC | SENSORS_ONLY]
     plants = [k[len("val_objective_"):] for k in next(iter(best.values()))
               if k.startswith("val_objective_")]
     lines = ["## Between the recipes", "",
@@ -240,19 +285,28 @@ def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
              "objective):", "", "| agent | student reads | labels | " + " | ".join(plants)
              + " | mean |", "|---|---|---|" + "---|" * (len(plants) + 1)]
     for name, b in best.items():
-        reads = "the full state" if name in DIAGNOSTIC else "sensors"
-        lines.append(f"| `{name}` | {reads} | {int(b['labels']):,} | "
+        lines.append(f"| `{name}` | {reads[name]} | {int(b['labels']):,} | "
                      + " | ".join(f"{float(b[f'val_objective_{p}']):+.2f}" for p in plants)
                      + f" | {float(b['val_objective']):+.2f} |")
     pick = max(sensors, key=lambda n: float(best[n]["val_objective"]))
-    lines += ["", f"The validation pick between the sensor recipes is `{pick}`. Every recipe "
-              "is shipped; `hps-gym evaluate` runs the sensor students (its default agents), "
-              "the ceiling study every one."]
+    unshipped = [n for n in best if not _shipped(n)]
+    lines += ["", f"The validation pick between the sensor recipes with preview is `{pick}`. "
+              + ("Every recipe is shipped" if not unshipped else
+                 "Every recipe but " + ", ".join(f"`{n}`" for n in unshipped)
+                 + " is shipped")
+              + "; `hps-gym evaluate` runs the preview sensor students (its default agents), "
+              "the ceiling study every shipped one."]
     for name in best.keys() & DIAGNOSTIC:
         gap = float(best[name]["val_objective"]) - float(best[pick]["val_objective"])
         lines.append(f"`{name}` reads the plant's full state, which a truck does not "
                      f"measure: {gap:+.2f} points on validation against `{pick}`, what the "
                      "sensors cost this student.")
+    for name in [n for n in best if n in SENSORS_ONLY]:
+        lines.append(f"`{name}` reads the sensors without road preview, as the sensors-only "
+                     "agents do: it is not a candidate of the pick between the preview recipes "
+                     "(it has less to go on), and its bar is the best law of each plant "
+                     "(its section above). Its recipe is smaller than the preview recipes' "
+                     "(labels above), so the gap to them mixes the preview with the budget.")
     return [*lines, ""]
 
 
@@ -266,7 +320,7 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
     else:
         runs = [(n, base / folder, recipe) for n, folder, recipe in RUNS
                 if (base / folder / "summary.yml").is_file()]
-    loads = [f"`agents.load_pretrained({n!r})`" for n, _, _ in runs]
+    loads = [f"`agents.load_pretrained({n!r})`" for n, _, _ in runs if _shipped(n)]
     lines = [
         "# Policies distilled from the fast preview MPC",
         "",
@@ -277,7 +331,10 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
         "DAgger (Ross et al., 2011): roll out the current student, label every state it "
         "visits with the MPC, aggregate, refit." + "".join(
             f" `{n}` reads the plant's full state instead, to show what the sensors cost."
-            for n, _, _ in runs if n in DIAGNOSTIC),
+            for n, _, _ in runs if n in DIAGNOSTIC) + "".join(
+            f" `{n}` reads the sensors without road preview and imitates the MPC without "
+            "preview" + ("" if _shipped(n) else " (not shipped: see its section)") + "."
+            for n, _, _ in runs if n in SENSORS_ONLY),
         "",
         "This page: `python -m agents.distill.report`.",
         "",
@@ -295,10 +352,12 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
     lines += _step_cost(base / "policy_step.json", runs[0][0])
     lines += ["## Evaluation (`hps-gym evaluate`)", ""]
     for n, _, _ in runs:
-        lines += [f"### `{n}`", "", *_evaluation(n, evaluation), ""]
+        lines += [f"### `{n}`", "", *(_evaluation(n, evaluation) if _shipped(n) else
+                                      [f"`{n}` is not shipped."]), ""]
     lines += ["## Ceiling scenarios (`hps-gym ceiling --add-agents`)", ""]
     for n, _, _ in runs:
-        lines += [f"### `{n}`", "", *_ceiling(n, ceiling or _ceiling_csv()), ""]
+        lines += [f"### `{n}`", "", *(_ceiling(n, ceiling or _ceiling_csv()) if _shipped(n)
+                                      else [f"`{n}` is not shipped."]), ""]
     return "\n".join(lines)
 
 
