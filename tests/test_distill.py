@@ -163,3 +163,20 @@ def test_two_rounds_end_to_end(tmp_path):
         import shutil
 
         shutil.rmtree(PRETRAINED_DIR / name, ignore_errors=True)
+
+
+def test_paired_rows_pair_the_student_with_the_law_per_episode():
+    from agents.distill.pairs import _family, paired_rows
+
+    assert [_family(n) for n in ("val sine 1.6 Hz", "val bump 3.5 m/s", "val ISO C 13 m/s")] \
+        == ["sine", "bump", "iso"]
+    eps = [{"plant": "paper", "family": fam, "law": "hybrid", "law_objective": 10.0 + k,
+            "student_objective": 10.0 + k + d}
+           for fam, d in (("sine", 1.0), ("sine", 3.0), ("bump", -2.0), ("bump", -2.0))
+           for k in range(1)]
+    rows = {r["family"]: r for r in paired_rows(eps)}
+    assert list(rows) == ["sine", "bump", "all"]
+    assert rows["sine"]["difference"] == 2.0 and rows["sine"]["n"] == 2
+    assert rows["sine"]["difference_lo"] < 2.0 < rows["sine"]["difference_hi"]
+    assert rows["all"]["difference"] == 0.0 and rows["all"]["n"] == 4
+    assert rows["bump"]["law_objective"] == 10.0 and rows["bump"]["student_objective"] == 8.0
