@@ -147,7 +147,7 @@ def test_committed_report_is_generated_from_its_csv_files():
     text = report.markdown(summary, comps, run, mpc_stage(COMMITTED))
     assert text == (COMMITTED / "evaluation.md").read_text()
     header = (COMMITTED / "summary.csv").read_text().splitlines()[0].split(",")
-    assert header == list(tables.SUMMARY_COLUMNS)
+    assert header == list(tables.summary_columns(bool(run.get("frontier"))))
     assert {r["plant"] for r in summary} == {"paper", "field"}
     for plant in ("paper", "field"):
         rear = [r for r in comps if r["plant"] == plant and r["family"] == "all"
@@ -194,6 +194,12 @@ def test_environment_doc_quotes_the_committed_findings():
     assert run["command"] in doc
     for plant in ("paper", "field"):
         assert report.headline(comps, run, plant) in doc, plant
+    from hps_gym.analysis.half_truck import mpc
+    from hps_gym.analysis.half_truck.job import mpc_stage
+
+    rows, _ = mpc_stage(COMMITTED)
+    for plant in ("paper", "field"):
+        assert mpc.headline(rows, plant) in doc, plant
 
 
 def test_cli_rejects_an_unknown_model_naming_the_valid_ones():

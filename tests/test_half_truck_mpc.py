@@ -213,3 +213,17 @@ def test_the_mpc_stage_needs_the_tuning_record(tmp_path):
 
     with pytest.raises(SystemExit, match="run.json"):
         main(["--mpc", "--out", str(tmp_path), "--quiet"])
+
+
+def test_the_committed_ceiling_study_is_its_record_rendered():
+    import json
+    from pathlib import Path
+
+    from hps_gym.optimal.study.half_truck_ceiling import CONTROLLERS, closed, render
+
+    base = Path(__file__).resolve().parents[1] / "docs" / "optimal" / "half_truck_ceiling"
+    record = json.loads(base.with_suffix(".json").read_text())
+    assert render(record) == base.with_suffix(".md").read_text()
+    for row in record["rows"]:
+        assert row["ceiling"] >= max(row[k] for k in CONTROLLERS[:-1]) - 1e-9
+        assert closed(row, "ceiling") == pytest.approx(1.0)

@@ -265,3 +265,12 @@ def _cell(e: tuple[float, float, float, int]) -> str:
     if not math.isfinite(lo):
         return f"{mean:+.1f} (n = {n})"
     return f"{mean:+.1f} [{lo:+.1f}, {hi:+.1f}] (n = {n})"
+
+
+def headline(rows: Sequence[Mapping[str, Any]], plant: str) -> str:
+    """One line of what the wheelbase preview buys the MPC on ``plant`` (all families)."""
+    parts = [f"{_NAMES[m]} {_fmt(comparison(rows, plant, 'all', 'mpc_wheelbase', 'mpc_none', m), u, b)}"  # noqa: E501
+             for m, u, b in SECTION_METRICS if m in ("aw_rms_rear", "dlc_rear", "objective")]
+    return (f"- **{plant} plant**, the two-valve MPC with wheelbase preview against the same "
+            f"MPC without it (evaluation families, one road seed, paired per episode): "
+            + "; ".join(parts) + ".")
