@@ -177,9 +177,27 @@ def rollout_metrics(scenarios: list[dict[str, Any]], act: Callable[[np.ndarray],
 
     import hps_gym  # noqa: F401
 
-    if env_id == "HPSHalfTruck-v0":
-        return _half_truck_metrics([gym.make(env_id, **kw) for kw in scenarios], act, seed)
-    envs = [gym.make("HPSQuarterCar-v0", **kw) for kw in scenarios]
+    read = _half_truck_info if env_id == "HPSHalfTruck-v0" else _quarter_car_info
+    return _metrics([gym.make(env_id, **kw) for kw in scenarios], act, seed, read)
+
+
+def _quarter_car_info(info: dict[str, Any]) -> tuple[float, float, bool]:
+    """(mean square Wk acceleration, squared tire force, on a stop) of a quarter car's step."""
+    return info["body_acc_weighted_ms"], info["tire_force"] ** 2, info["stop_force"] != 0.0
+
+
+def _half_truck_info(info: dict[str, Any]) -> tuple[float, float, bool]:
+    """The same of a half-truck's step: the seat's Wk, the axles' mean squared tire force,
+    either strut on a stop."""
+    return (info["seat_acc_weighted_ms"],
+            0.5 * (info["tire_force_front"] ** 2 + info["tire_force_rear"] ** 2),
+            info["stop_force_front"] != 0.0 or info["stop_force_rear"] != 0.0)
+
+
+def _metrics(envs: list[Any], act: Callable[[np.ndarray], np.ndarray], seed: int,
+             read: Callable[[dict[str, Any]], tuple[float, float, bool]]
+             ) -> dict[str, np.ndarray]:
+    """:func:`rollout_metrics` of built envs, ``read`` taking a step's metrics from its info."""
     n = len(envs)
     obs = np.stack([e.reset(seed=seed)[0] for e in envs])
     done = np.zeros(n, bool)
@@ -193,36 +211,10 @@ def rollout_metrics(scenarios: list[dict[str, Any]], act: Callable[[np.ndarray],
             o, r, term, trunc, info = env.step(actions[i])
             obs[i] = o
             ret[i] += r
-            aw2[i] += info["body_acc_weighted_ms"]
-            ft2[i] += info["tire_force"] ** 2
-            stop[i] += dt[i] * (info["stop_force"] != 0.0)
-            steps[i] += 1
-            done[i] = term or trunc
-    for env in envs:
-        env.close()
-    return {"reward": ret, "wk_rms": np.sqrt(aw2 / steps), "tire_rms": np.sqrt(ft2 / steps),
-            "stop_time": stop}
-
-
-def _half_truck_metrics(envs: list[Any], act: Callable[[np.ndarray], np.ndarray],
-                        seed: int) -> dict[str, np.ndarray]:
-    """:func:`rollout_metrics` of half-truck envs (their info keys; two actions each)."""
-    n = len(envs)
-    obs = np.stack([e.reset(seed=seed)[0] for e in envs])
-    done = np.zeros(n, bool)
-    ret, aw2, ft2, stop, steps = (np.zeros(n) for _ in range(5))
-    dt = np.array([e.unwrapped.dt for e in envs])
-    while not done.all():
-        actions = np.asarray(act(obs), dtype=np.float32).reshape(n, -1)
-        for i, env in enumerate(envs):
-            if done[i]:
-                continue
-            o, r, term, trunc, info = env.step(actions[i])
-            obs[i] = o
-            ret[i] += r
-            aw2[i] += info["seat_acc_weighted_ms"]
-            ft2[i] += 0.5 * (info["tire_force_front"] ** 2 + info["tire_force_rear"] ** 2)
-            stop[i] += dt[i] * (info["stop_force_front"] != 0.0 or info["stop_force_rear"] != 0.0)
+            a, f, on_stop = read(info)
+            aw2[i] += a
+            ft2[i] += f
+            stop[i] += dt[i] * on_stop
             steps[i] += 1
             done[i] = term or trunc
     for env in envs:

@@ -171,11 +171,7 @@ class HalfTruckStepModel(StepModel):
         """The numbers of this episode, in :attr:`function`'s ``theta`` layout."""
         self.structure = (self.nsub, self.n_sos, *limits[0],
                           bool(np.isfinite(head["max_da"])))
-        self.weights = {k: float(head[f"w_{k}"]) for k in ("comfort", "travel", "tire_load",
-                                                          "chatter")}
-        self.nx = scenario.n_states
-        self.n_theta = self.theta.size
-        self.function = self._build()
+        self._finish(head, scenario.n_states)
 
     @property
     def n_residuals(self) -> int:

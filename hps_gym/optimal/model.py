@@ -128,9 +128,14 @@ class StepModel:
                           bool(np.isfinite(head["max_da"])))
         """What shapes the expressions: substeps, Wk sections, and whether the relief cap,
         the cavitation cap, lift-off and the valve's rate limit exist."""
+        self._finish(head, scenario.n_states)
+
+    def _finish(self, head: dict[str, float], n_states: int) -> None:
+        """The reward weights, sizes and :attr:`function` once ``theta`` and
+        ``structure`` are set."""
         self.weights = {k: float(head[f"w_{k}"]) for k in ("comfort", "travel", "tire_load",
                                                           "chatter")}
-        self.nx = scenario.n_states
+        self.nx = n_states
         self.n_theta = self.theta.size
         self.function = self._build()
 
