@@ -132,6 +132,7 @@ def render(record: Mapping[str, Any]) -> str:
         "ceiling (IPOPT over the whole episode from the full-preview MPC's commands, "
         "replayed on the exact env). `hps_gym.optimal.study.half_truck_ceiling`.",
         "",
+        *([f"Note on this run: {record['note']}", ""] if record.get("note") else []),
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
     ]
