@@ -180,3 +180,12 @@ def test_paired_rows_pair_the_student_with_the_law_per_episode():
     assert rows["sine"]["difference_lo"] < 2.0 < rows["sine"]["difference_hi"]
     assert rows["all"]["difference"] == 0.0 and rows["all"]["n"] == 4
     assert rows["bump"]["law_objective"] == 10.0 and rows["bump"]["student_objective"] == 8.0
+
+
+def test_pairs_takes_exactly_one_of_a_student_and_the_teacher(tmp_path):
+    from agents.distill.pairs import main
+
+    with pytest.raises(SystemExit):
+        main(["--records", str(tmp_path)])
+    with pytest.raises(SystemExit):
+        main(["--agent", "x", "--teacher", "--records", str(tmp_path)])

@@ -29,12 +29,15 @@ from typing import Any
 import numpy as np
 import yaml
 
-__all__ = ["FAMILIES", "PAIRS", "episode_objectives", "main", "paired_rows"]
+__all__ = ["FAMILIES", "PAIRS", "TEACHER_PAIRS", "episode_objectives", "main", "paired_rows",
+           "teacher_objectives"]
 
 FAMILIES = ("sine", "bump", "iso", "all")
 """The validation split's road families, and all of them."""
 PAIRS = "pairs.csv"
 """The file in a run's records."""
+TEACHER_PAIRS = "teacher_pairs.csv"
+"""The same comparison of the recipe's teacher (``--teacher``)."""
 COLUMNS = ("plant", "family", "law", "law_objective", "student_objective", "difference",
            "difference_lo", "difference_hi", "n")
 
@@ -77,6 +80,45 @@ def episode_objectives(agent: str | Path, laws: Mapping[str, str], seeds: int = 
     return out
 
 
+def teacher_objectives(teacher: Mapping[str, Any], laws: Mapping[str, str], seeds: int = 2
+                       ) -> list[dict[str, Any]]:
+    """:func:`episode_objectives` with the recipe's teacher in the student's place: the
+    MPC (``hps_gym.optimal.MPC(env, **teacher)``, full state) on each validation episode
+    in its own env, against the passive strut on the same episode. What a student of that
+    teacher could at best imitate."""
+    import gymnasium as gym
+
+    from hps_gym.analysis import main_job, rollout, suite
+    from hps_gym.optimal import MPC
+
+    from ..callbacks import objective_score
+
+    scenarios = suite.validation_scenarios(seeds)
+    out = []
+    for plant, law in laws.items():
+        pols = [p for p in main_job.classical_policies(plant, extras=False)
+                if p.key in ("passive", law)]
+        rows = rollout.run(pols, scenarios, plant, replay=False, progress=False)
+        ret = {(r["controller"], r["case"], r["seed"]): r["return"] for r in rows}
+        for s in scenarios:
+            env = gym.make("HPSQuarterCar-v0",
+                           **rollout.env_kwargs(plant, s.axle, s.load, s.duration))
+            obs, _ = env.reset(seed=s.seed, options={"road": s.road})
+            mpc = MPC(env, **dict(teacher))
+            total, done = 0.0, False
+            while not done:
+                obs, r, terminated, truncated, _ = env.step(mpc.predict(obs)[0])
+                total, done = total + float(r), terminated or truncated
+            env.close()
+            p = np.array([ret[("passive", s.case, s.seed)]])
+            out.append({"plant": plant, "family": _family(s.road_name), "case": s.case,
+                        "seed": s.seed, "law": law,
+                        "law_objective": float(objective_score(
+                            np.array([ret[(law, s.case, s.seed)]]), p)[0]),
+                        "student_objective": float(objective_score(np.array([total]), p)[0])})
+    return out
+
+
 def paired_rows(episodes: Sequence[Mapping[str, Any]], level: float = 0.95
                 ) -> list[dict[str, Any]]:
     """Per plant and family: the law, both mean objectives and the student minus the law,
@@ -104,22 +146,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Write ``<records>/pairs.csv`` for an exported student."""
     ap = argparse.ArgumentParser(prog="python -m agents.distill.pairs",
                                  description=__doc__.split("\n")[0])
-    ap.add_argument("--agent", required=True, help="the student: an exported folder or a "
-                    "shipped name")
+    who = ap.add_mutually_exclusive_group(required=True)
+    who.add_argument("--agent", help="the student: an exported folder or a shipped name")
+    who.add_argument("--teacher", action="store_true",
+                     help="score the recipe's teacher (its MPC, full state) instead; writes "
+                          f"{TEACHER_PAIRS}")
     ap.add_argument("--records", type=Path, required=True,
                     help="the run's records (config.yml, laws.json); pairs.csv goes here")
     args = ap.parse_args(argv)
     laws = json.loads((args.records / "laws.json").read_text())["best_law"]
     cfg = yaml.safe_load((args.records / "config.yml").read_text())
     laws = {p: laws[p] for p in cfg["plants"]}
-    rows = paired_rows(episode_objectives(args.agent, laws, int(cfg["validation_seeds"])))
+    seeds = int(cfg["validation_seeds"])
+    rows = paired_rows(teacher_objectives(cfg["teacher"], laws, seeds) if args.teacher
+                       else episode_objectives(args.agent, laws, seeds))
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=list(COLUMNS), lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)
     from hps_gym.files import write_atomic
 
-    write_atomic(args.records / PAIRS, buf.getvalue())
+    write_atomic(args.records / (TEACHER_PAIRS if args.teacher else PAIRS), buf.getvalue())
     print(buf.getvalue(), end="")
     return 0
 

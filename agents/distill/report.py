@@ -179,6 +179,25 @@ def _pairs(name: str, records: Path) -> list[str]:
                    f"{float(r['law_objective']):+.2f} | {float(r['student_objective']):+.2f} | "
                    f"{float(r['difference']):+.2f} [{float(r['difference_lo']):+.2f}, "
                    f"{float(r['difference_hi']):+.2f}] | {r['n']} |")
+    return [*out, "", *_teacher_pairs(records)]
+
+
+def _teacher_pairs(records: Path) -> list[str]:
+    """The recipe's teacher on the same episodes (``teacher_pairs.csv``), if scored."""
+    path = records / "teacher_pairs.csv"
+    if not path.is_file():
+        return []
+    out = ["The teacher itself (the recipe's MPC, full state), on the same validation "
+           "episodes against the same law (`teacher_pairs.csv`: `python -m "
+           f"agents.distill.pairs --teacher --records {records.relative_to(ROOT)}`): what a "
+           "student of it could at best imitate:", "",
+           "| plant | family | best law | law | teacher | difference [95 % CI] | n |",
+           "|---|---|---|---|---|---|---|"]
+    for r in _rows(path):
+        out.append(f"| {r['plant']} | {r['family']} | {r['law']} | "
+                   f"{float(r['law_objective']):+.2f} | {float(r['student_objective']):+.2f} | "
+                   f"{float(r['difference']):+.2f} [{float(r['difference_lo']):+.2f}, "
+                   f"{float(r['difference_hi']):+.2f}] | {r['n']} |")
     return [*out, ""]
 
 
