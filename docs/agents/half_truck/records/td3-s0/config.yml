@@ -1,6 +1,6 @@
 HPSHalfTruck-v0:
   algo: td3
-  n_timesteps: 28544
+  n_timesteps: 300000
   n_envs: 8
   vec_env: dummy
   normalize:
