@@ -63,7 +63,8 @@ class SQPStep:
     """The result of one control step's iterations.
 
     Attributes:
-        actions: (n,) the plan's actions after the QP step.
+        actions: (n nu,) the plan's actions after the QP step (the nu inputs of every step,
+            step by step).
         states: (n + 1, nx) the plan's states (physical units), the initial one first.
         model_return: The linearised model's return of the plan (minus the QP's sum of
             squares at the step; the chatter term included).
@@ -143,8 +144,8 @@ class GaussNewtonSQP:
         ``|M du + c|^2`` within the valve's range, and the states' step ``G du + g_x``.
 
         Returns:
-            (H (n, n) the damped Gauss-Newton Hessian M^T M, g (n,) = M^T c, M, c,
-            G (n nx, n), g_x (n nx,)).
+            (H (n nu, n nu) the damped Gauss-Newton Hessian M^T M, g (n nu,) = M^T c, M,
+            c, G (n nx, n nu), g_x (n nx,)).
         """
         ca, n, nx, nu = self.model.ca, self.n, self.nx, self.nu
         x_next, res, a_mat, b_mat, cx, cu = self._lin(xs[:, :n], ca.reshape(us, nu, n), road,
