@@ -443,12 +443,16 @@ class HalfTruckMPCBatch:
     (one QP problem shared), with a batched ``predict``.
 
     :meth:`bind` attaches the batch before its first ``predict`` (the evaluation's batched
-    rollouts call it after their reset). Keywords are :class:`HalfTruckMPC`'s.
+    rollouts call it after their reset). The arguments are :class:`HalfTruckMPC`'s.
     """
 
-    def __init__(self, **kwargs: Any) -> None:
-        _check_settings(kwargs.get("horizon", 20), kwargs.get("preview", "full"))
-        self.kwargs = kwargs
+    def __init__(self, horizon: int = 20, preview: str = "full",
+                 smoothing: Smoothing | None = None, iterations: int = 3,
+                 regularisation: float = 0.1, compiled: bool = True) -> None:
+        _check_settings(horizon, preview)
+        self.kwargs = {"horizon": horizon, "preview": preview, "smoothing": smoothing,
+                       "iterations": iterations, "regularisation": regularisation,
+                       "compiled": compiled}
         self.mpcs: list[HalfTruckMPC] = []
         self.problem: GaussNewtonSQP | None = None
 
