@@ -1,4 +1,4 @@
-"""``hps-gym train`` on HPSHalfTruck-v0 (issue 22): configs keyed by the half-truck's env id.
+"""``hps-gym train`` on HPSHalfTruck-v0: configs keyed by the half-truck's env id.
 
 The config is validated against the half-truck's own keywords (an unknown one is named,
 with the valid ones), trains on the half-truck's training roads and validates on its

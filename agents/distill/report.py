@@ -174,12 +174,16 @@ def _pairs(name: str, records: Path) -> list[str]:
            "a road seed share its road, so n overstates the independent draws):", "",
            "| plant | family | best law | law | picked round | difference [95 % CI] | n |",
            "|---|---|---|---|---|---|---|"]
-    for r in _rows(path):
-        out.append(f"| {r['plant']} | {r['family']} | {r['law']} | "
-                   f"{float(r['law_objective']):+.2f} | {float(r['student_objective']):+.2f} | "
-                   f"{float(r['difference']):+.2f} [{float(r['difference_lo']):+.2f}, "
-                   f"{float(r['difference_hi']):+.2f}] | {r['n']} |")
+    out += _pair_lines(path)
     return [*out, "", *_teacher_pairs(records)]
+
+
+def _pair_lines(path: Path) -> list[str]:
+    """The table rows of a ``pairs.csv`` or ``teacher_pairs.csv``."""
+    return [f"| {r['plant']} | {r['family']} | {r['law']} | "
+            f"{float(r['law_objective']):+.2f} | {float(r['student_objective']):+.2f} | "
+            f"{float(r['difference']):+.2f} [{float(r['difference_lo']):+.2f}, "
+            f"{float(r['difference_hi']):+.2f}] | {r['n']} |" for r in _rows(path)]
 
 
 def _teacher_pairs(records: Path) -> list[str]:
@@ -193,11 +197,7 @@ def _teacher_pairs(records: Path) -> list[str]:
            "student of it could at best imitate:", "",
            "| plant | family | best law | law | teacher | difference [95 % CI] | n |",
            "|---|---|---|---|---|---|---|"]
-    for r in _rows(path):
-        out.append(f"| {r['plant']} | {r['family']} | {r['law']} | "
-                   f"{float(r['law_objective']):+.2f} | {float(r['student_objective']):+.2f} | "
-                   f"{float(r['difference']):+.2f} [{float(r['difference_lo']):+.2f}, "
-                   f"{float(r['difference_hi']):+.2f}] | {r['n']} |")
+    out += _pair_lines(path)
     return [*out, ""]
 
 
