@@ -34,6 +34,13 @@ class TeacherConfig:
         solver: ``"sqp"`` (the fast MPC) or ``"ipopt"``.
         iterations: QP iterations per step of the SQP.
         compiled: Evaluate the model as compiled C (built at first use and cached).
+        road_tau: Without preview, the time constant [s] of the road rate's
+            extrapolation (:func:`hps_gym.optimal.mpc.extrapolated_road`; 0: held flat,
+            ``.inf``: a constant rate).
+        road_window: Without preview, the control steps of road driven an AR(2)
+            predictor is fitted to (:func:`hps_gym.optimal.road_prediction.ar2_road`;
+            0: none).
+        road_ridge: The AR(2) fit's relative ridge weight towards its prior.
     """
 
     horizon: int = 20
@@ -41,6 +48,9 @@ class TeacherConfig:
     solver: str = "sqp"
     iterations: int = 3
     compiled: bool = True
+    road_tau: float = 0.0
+    road_window: int = 0
+    road_ridge: float = 0.01
 
 
 @dataclass(frozen=True)
@@ -133,6 +143,16 @@ def _check(c: DistillConfig) -> None:
             raise ConfigError(f"{name}={getattr(c, name)!r} must be a positive integer")
     if c.teacher.horizon < 1 or c.teacher.iterations < 1:
         raise ConfigError("teacher.horizon and teacher.iterations must be positive")
+    tau = float(c.teacher.road_tau)
+    if not tau >= 0.0 or (c.teacher.preview and tau != 0.0):
+        raise ConfigError(f"teacher.road_tau={c.teacher.road_tau!r} must be >= 0 [s], and 0 "
+                          "with teacher.preview (the road over the horizon is known)")
+    win = c.teacher.road_window
+    if int(win) != win or win < 0 or (c.teacher.preview and win != 0):
+        raise ConfigError(f"teacher.road_window={win!r} must be a whole number of steps >= 0, "
+                          "and 0 with teacher.preview (the road over the horizon is known)")
+    if not float(c.teacher.road_ridge) >= 0.0:
+        raise ConfigError(f"teacher.road_ridge={c.teacher.road_ridge!r} must be >= 0")
     if len(c.beta) != c.rounds or any(not 0.0 <= b <= 1.0 for b in c.beta):
         raise ConfigError(f"beta={list(c.beta)} must hold one probability in [0, 1] per round "
                           f"(rounds={c.rounds})")

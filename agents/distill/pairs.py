@@ -30,7 +30,7 @@ import numpy as np
 import yaml
 
 __all__ = ["FAMILIES", "PAIRS", "TEACHER_PAIRS", "episode_objectives", "main", "paired_rows",
-           "teacher_objectives"]
+           "teacher_objectives", "teacher_return"]
 
 FAMILIES = ("sine", "bump", "iso", "all")
 """The validation split's road families, and all of them."""
@@ -86,10 +86,7 @@ def teacher_objectives(teacher: Mapping[str, Any], laws: Mapping[str, str], seed
     MPC (``hps_gym.optimal.MPC(env, **teacher)``, full state) on each validation episode
     in its own env, against the passive strut on the same episode. What a student of that
     teacher could at best imitate."""
-    import gymnasium as gym
-
     from hps_gym.analysis import main_job, rollout, suite
-    from hps_gym.optimal import MPC
 
     from ..callbacks import objective_score
 
@@ -101,15 +98,7 @@ def teacher_objectives(teacher: Mapping[str, Any], laws: Mapping[str, str], seed
         rows = rollout.run(pols, scenarios, plant, replay=False, progress=False)
         ret = {(r["controller"], r["case"], r["seed"]): r["return"] for r in rows}
         for s in scenarios:
-            env = gym.make("HPSQuarterCar-v0",
-                           **rollout.env_kwargs(plant, s.axle, s.load, s.duration))
-            obs, _ = env.reset(seed=s.seed, options={"road": s.road})
-            mpc = MPC(env, **dict(teacher))
-            total, done = 0.0, False
-            while not done:
-                obs, r, terminated, truncated, _ = env.step(mpc.predict(obs)[0])
-                total, done = total + float(r), terminated or truncated
-            env.close()
+            total = teacher_return(teacher, plant, s)
             p = np.array([ret[("passive", s.case, s.seed)]])
             out.append({"plant": plant, "family": _family(s.road_name), "case": s.case,
                         "seed": s.seed, "law": law,
@@ -117,6 +106,26 @@ def teacher_objectives(teacher: Mapping[str, Any], laws: Mapping[str, str], seed
                             np.array([ret[(law, s.case, s.seed)]]), p)[0]),
                         "student_objective": float(objective_score(np.array([total]), p)[0])})
     return out
+
+
+def teacher_return(teacher: Mapping[str, Any], plant: str, scenario: Any) -> float:
+    """The return of ``hps_gym.optimal.MPC(env, **teacher)`` (full state) on one episode
+    (a :class:`hps_gym.analysis.suite.Scenario`) of ``plant``, in its own env."""
+    import gymnasium as gym
+
+    from hps_gym.analysis import rollout
+    from hps_gym.optimal import MPC
+
+    s = scenario
+    env = gym.make("HPSQuarterCar-v0", **rollout.env_kwargs(plant, s.axle, s.load, s.duration))
+    obs, _ = env.reset(seed=s.seed, options={"road": s.road})
+    mpc = MPC(env, **dict(teacher))
+    total, done = 0.0, False
+    while not done:
+        obs, r, terminated, truncated, _ = env.step(mpc.predict(obs)[0])
+        total, done = total + float(r), terminated or truncated
+    env.close()
+    return total
 
 
 def paired_rows(episodes: Sequence[Mapping[str, Any]], level: float = 0.95

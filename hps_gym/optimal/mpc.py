@@ -23,12 +23,16 @@ What it knows (label it so in any comparison):
   the sensors;
 * **road**: with ``preview=True`` the road the tire will feel over the horizon,
   from the episode's road object (a perfect road map or look-ahead sensor);
-  with ``preview=False`` only the road under the tire now, predicted flat
-  (held at its current height, zero rate) over the horizon.
+  with ``preview=False`` only the road's height and rate under the tire now and the
+  road it has driven, predicted over the horizon (:mod:`hps_gym.optimal.road_prediction`):
+  held flat (``road_tau=0``, the default), rising at the current rate, which decays with
+  the time constant ``road_tau`` (``inf``: a constant rate), or (``road_window`` > 0) an
+  AR(2) fit of the last ``road_window`` steps driven, pulled towards that decaying rate.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from typing import Any
 
@@ -36,6 +40,7 @@ import numpy as np
 
 from hps_gym.optimal.model import Smoothing, StepModel
 from hps_gym.optimal.nlp import ShootingProblem
+from hps_gym.optimal.road_prediction import AR_RIDGE, ar2_road, extrapolated_road
 from hps_gym.optimal.scenario import N_PHYS, model_state, rollout, scenario_of
 from hps_gym.optimal.sqp import GaussNewtonSQP
 
@@ -54,7 +59,8 @@ class MPC:
         env: The single env it drives (any wrapper of HPSQuarterCar-v0); its state is
             read at every ``predict``.
         horizon: Prediction horizon [control steps].
-        preview: True: the road over the horizon is known; False: flat beyond now.
+        preview: True: the road over the horizon is known; False: only the road under the
+            tire now and the road driven, extrapolated (``road_tau``, ``road_window``).
         smoothing: Widths of the smoothed model.
         ipopt_options: Extra IPOPT options over :data:`MPC_IPOPT` (``solver="ipopt"``).
         compiled: Evaluate the model as compiled C (:mod:`hps_gym.optimal.codegen`); None:
@@ -68,6 +74,15 @@ class MPC:
         fused: ``"sqp"``'s whole control step in one compiled call (the default); False:
             one call per iteration and the QP from Python, which records the QP solver's
             status in :attr:`statuses` (the fused step records whether its plan is finite).
+        road_tau: Without preview, the time constant [s] over which the road's current rate
+            is extrapolated (:func:`~hps_gym.optimal.road_prediction.extrapolated_road`):
+            0 holds the road flat at its current height, ``math.inf`` keeps the rate
+            constant. Must be 0 with preview.
+        road_window: Without preview, the control steps of road driven that an AR(2)
+            predictor is fitted to at every step (:func:`~hps_gym.optimal.road_prediction.
+            ar2_road`, its prior the ``road_tau`` decay); 0: no fit. Must be 0 with preview.
+        road_ridge: The AR(2) fit's ridge weight towards its prior, relative to the
+            window's regressor energy.
     """
 
     key = "mpc"
@@ -77,7 +92,9 @@ class MPC:
                  smoothing: Smoothing | None = None,
                  ipopt_options: dict[str, Any] | None = None, compiled: bool | None = None,
                  solver: str = "sqp", qpsol: str = "qrqp", iterations: int = 3,
-                 regularisation: float = 0.1, fused: bool = True) -> None:
+                 regularisation: float = 0.1, fused: bool = True,
+                 road_tau: float = 0.0, road_window: int = 0,
+                 road_ridge: float = AR_RIDGE) -> None:
         if solver not in SOLVERS:
             raise ValueError(f"solver={solver!r} is not one of {list(SOLVERS)}")
         if int(horizon) != horizon or horizon < 1:
@@ -89,11 +106,23 @@ class MPC:
         self.env = env
         self.horizon = int(horizon)
         self.preview = bool(preview)
+        self.road_tau, self.road_window = check_road_model(road_tau, road_window,
+                                                           self.preview)
+        self.road_ridge = float(road_ridge)
+        if not self.road_ridge >= 0.0:
+            raise ValueError(f"road_ridge={road_ridge!r} must be >= 0")
         self.solver = solver
-        what = "preview" if self.preview else "flat"
+        what = "preview" if self.preview else "ar2" if self.road_window else \
+            "flat" if self.road_tau == 0 else "rate"
         self.key = f"mpc_{what}" if solver == "ipopt" else f"sqp_{what}"
-        self.label = f"MPC ({'SQP' if solver == 'sqp' else 'IPOPT'}, " \
-                     f"{'preview' if self.preview else 'no preview'}, {self.horizon} steps)"
+        road = "preview" if self.preview else "no preview"
+        if what == "rate":
+            road += f", road rate tau {self.road_tau:g} s"
+        elif what == "ar2":
+            road += f", road AR(2) over {self.road_window} steps, tau {self.road_tau:g} s, " \
+                    f"ridge {self.road_ridge:g}"
+        self.label = f"MPC ({'SQP' if solver == 'sqp' else 'IPOPT'}, {road}, " \
+                     f"{self.horizon} steps)"
         self.smoothing = smoothing
         self.options = dict(MPC_IPOPT, **(ipopt_options or {}))
         self.compiled = (solver == "sqp") if compiled is None else bool(compiled)
@@ -137,9 +166,13 @@ class MPC:
         if self.preview:
             return np.stack([sc.road_window(j) for j in range(k, k + self.horizon)])
         m = 2 * sc.substeps
-        now = sc.tire_road[k * m]
-        flat = np.tile([now[0], 0.0], (m + 1, 1))
-        return np.repeat(flat[None], self.horizon, axis=0)
+        height, rate = sc.tire_road[k * m]
+        dt = sc.config.dt
+        offsets = (np.arange(self.horizon)[:, None] + np.arange(m + 1)[None] / m) * dt
+        if self.road_window:
+            driven = sc.tire_road[max(0, k - self.road_window) * m: k * m + 1: m, 0]
+            return ar2_road(driven, rate, offsets, dt, self.road_tau, self.road_ridge)
+        return extrapolated_road(height, rate, offsets, self.road_tau)
 
     def _state(self, ps: Any) -> tuple[np.ndarray, float]:
         """Model state and last action from a :class:`~hps_gym.envs.quarter_car.PlantState`."""
@@ -239,7 +272,28 @@ class MPC:
         return float(np.mean(self.solve_times)) / self.env.unwrapped.config.dt
 
     def __repr__(self) -> str:
-        return f"MPC(horizon={self.horizon}, preview={self.preview})"
+        road = "" if self.preview else \
+            f", road_tau={self.road_tau:g}, road_window={self.road_window}, " \
+            f"road_ridge={self.road_ridge:g}"
+        return f"MPC(horizon={self.horizon}, preview={self.preview}{road})"
+
+
+def check_road_model(road_tau: Any, road_window: Any, preview: bool) -> tuple[float, int]:
+    """``(road_tau, road_window)`` as numbers, or ValueError naming the bad one (NaN or
+    negative, a window not a whole number of steps, or either set with preview, where the
+    road over the horizon is known)."""
+    tau = float(road_tau)
+    if math.isnan(tau) or tau < 0:
+        raise ValueError(f"road_tau={road_tau!r} must be >= 0 [s] (0: the road held flat, "
+                         "inf: its rate held constant)")
+    if int(road_window) != road_window or road_window < 0:
+        raise ValueError(f"road_window={road_window!r} must be a whole number of control "
+                         "steps >= 0 (0: no AR(2) fit)")
+    for name, value in (("road_tau", road_tau), ("road_window", road_window)):
+        if preview and value != 0:
+            raise ValueError(f"{name}={value!r} applies without preview only: with "
+                             "preview=True the road over the horizon is known")
+    return tau, int(road_window)
 
 
 def rollout_scale(scenario: Any) -> np.ndarray:
