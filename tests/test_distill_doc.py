@@ -91,10 +91,10 @@ def test_the_pick_between_the_preview_recipes_leaves_out_the_sensors_only_runs()
     from agents.distill.report import SENSORS_ONLY, _between
 
     base = ROOT / "docs" / "agents" / "distill"
-    (sensors_only,) = SENSORS_ONLY
-    # the sensors-only name gets records that score above the preview run's
-    runs = [("distill-preview", base / "mpc-preview", "distill/mpc_preview"),
-            (sensors_only, base / "mpc-full", "distill/mpc_full")]
-    text = "\n".join(_between(runs))
-    assert "with preview is `distill-preview`" in text
-    assert f"`{sensors_only}` reads the sensors without road preview" in text
+    for sensors_only in sorted(SENSORS_ONLY):
+        # the sensors-only name gets records that score above the preview run's
+        runs = [("distill-preview", base / "mpc-preview", "distill/mpc_preview"),
+                (sensors_only, base / "mpc-full", "distill/mpc_full")]
+        text = "\n".join(_between(runs))
+        assert "with preview is `distill-preview`" in text
+        assert f"`{sensors_only}` reads the sensors without road preview" in text

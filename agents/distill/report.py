@@ -28,13 +28,14 @@ RUNS: tuple[tuple[str, str, str], ...] = (
     ("distill-preview", "mpc-preview", "distill/mpc_preview"),
     ("distill-preview-v2", "mpc-preview-v2", "distill/mpc_preview_v2"),
     ("distill-full", "mpc-full", "distill/mpc_full"),
-    ("distill-sensors", "mpc-sensors", "distill/mpc_sensors"))
+    ("distill-sensors", "mpc-sensors", "distill/mpc_sensors"),
+    ("distill-sensors-ar", "mpc-sensors-ar", "distill/mpc_sensors_ar"))
 """(agent name, records folder under ``docs/agents/distill``, recipe) of each run; the
 agent is in ``agents/pretrained`` when the run was shipped."""
 DIAGNOSTIC = frozenset({"distill-full"})
 """Runs whose student reads what a truck cannot measure (the full state): they show what
 the sensors cost and take no part in the pick between the recipes."""
-SENSORS_ONLY = frozenset({"distill-sensors"})
+SENSORS_ONLY = frozenset({"distill-sensors", "distill-sensors-ar"})
 """Runs whose student reads the sensors without road preview (taught by the MPC without
 preview). Their bar is the laws and the sensors-only agents, not the preview students:
 they are listed beside the pick between the preview recipes, outside it."""
@@ -70,12 +71,22 @@ def _reads(cfg: dict[str, Any]) -> str:
 def _recipe(cfg: dict[str, Any]) -> list[str]:
     t, f = cfg["teacher"], cfg["fit"]
     kw = cfg["env_kwargs"]
+    tau, win = float(t.get("road_tau", 0.0)), int(t.get("road_window", 0))
+    ridge = float(t.get("road_ridge", 0.01))
     road = "the road over the horizon" if t["preview"] else \
-        "the road under the tire now, predicted flat over the horizon"
+        "the road under the tire now, predicted flat over the horizon" if tau == 0 else \
+        ("the road's height and rate under the tire now, the rate extrapolated over the "
+         f"horizon with a decay time constant of {tau:g} s")
+    args = "" if tau == 0 else f", road_tau={tau:g}"
+    if win:
+        road = ("the road under the tire now and behind it, predicted over the horizon by an "
+                f"AR(2) fit of the last {win} steps driven (its prior a rate decaying with "
+                f"{tau:g} s, ridge {ridge:g})")
+        args += f", road_window={win}, road_ridge={ridge:g}"
     preview = f"`preview={kw['preview']}` [s]" if kw.get("preview") else "no road preview"
     return [
         f"- **Teacher**: `hps_gym.optimal.MPC(solver=\"{t['solver']}\", preview={t['preview']}, "
-        f"horizon={t['horizon']}, iterations={t['iterations']})`: full state, {road}, the "
+        f"horizon={t['horizon']}, iterations={t['iterations']}{args})`: full state, {road}, the "
         "env's own reward.",
         f"- **Student inputs**: `observation=\"{kw.get('observation')}\"`, "
         f"`strut_pressure={kw.get('strut_pressure')}`, {preview}, "
@@ -288,6 +299,24 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
     return lines
 
 
+def _road_model(path: Path) -> list[str]:
+    if not path.is_file():
+        return []
+    from .road_model import render as road_table
+
+    result = json.loads(path.read_text())
+    return ["## The no-preview teacher's road model", "",
+            "Without preview the MPC predicts the road over its horizon from the road under "
+            "the tire now and the road it has driven (`hps_gym.optimal.road_prediction`). "
+            "Each road model below drove the no-preview teacher on training roads only (per "
+            "strut and load: one default-distribution road, one ISO 8608 road, four "
+            "stratified sines; 5 s each), scored against the passive strut on the same "
+            "episode; the rule, fixed before the study, picks the highest mean over both "
+            "plants (in bold). `rate T`: the rate now, decaying with time constant T [s]; "
+            "`ar2 W R`: an AR(2) fit of the last W steps, ridge R towards the 0.1 s decay. "
+            f"Command: `{result['command']}`.", "", *road_table(result), ""]
+
+
 def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
     """The recipes' picked rounds side by side on validation (the pick between them)."""
     if len(runs) < 2 or all(n in DIAGNOSTIC for n, _, _ in runs):
@@ -367,6 +396,7 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
     ]
     for n, rec, recipe in runs:
         lines += _run_section(n, rec, recipe)
+    lines += _road_model(base / "road_model.json")
     lines += _between(runs)
     lines += _step_cost(base / "policy_step.json", runs[0][0])
     lines += ["## Evaluation (`hps-gym evaluate`)", ""]
