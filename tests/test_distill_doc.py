@@ -42,7 +42,7 @@ def _run(k: int):
     return runs[k]
 
 
-@pytest.mark.parametrize("run", range(4))
+@pytest.mark.parametrize("run", range(5))
 def test_shipped_agent_is_the_recorded_pick(run):
     from agents import load_pretrained
 
@@ -57,7 +57,7 @@ def test_shipped_agent_is_the_recorded_pick(run):
     assert policy.env_kwargs == config["env_kwargs"]
 
 
-@pytest.mark.parametrize("run", range(4))
+@pytest.mark.parametrize("run", range(5))
 def test_shipped_agent_describes_what_it_was_trained_on(run):
     """The evaluation's `knows` column and its held-out caveat read this description."""
     from agents import load_pretrained

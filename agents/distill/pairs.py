@@ -80,25 +80,31 @@ def episode_objectives(agent: str | Path, laws: Mapping[str, str], seeds: int = 
     return out
 
 
-def teacher_objectives(teacher: Mapping[str, Any], laws: Mapping[str, str], seeds: int = 2
-                       ) -> list[dict[str, Any]]:
+def teacher_objectives(teacher: Mapping[str, Any], laws: Mapping[str, str], seeds: int = 2,
+                       workers: int = 1) -> list[dict[str, Any]]:
     """:func:`episode_objectives` with the recipe's teacher in the student's place: the
     MPC (``hps_gym.optimal.MPC(env, **teacher)``, full state) on each validation episode
-    in its own env, against the passive strut on the same episode. What a student of that
-    teacher could at best imitate."""
+    in its own env (in ``workers`` processes), against the passive strut on the same
+    episode. What a student of that teacher could at best imitate."""
+    from concurrent.futures import ProcessPoolExecutor
+
     from hps_gym.analysis import main_job, rollout, suite
 
     from ..callbacks import objective_score
 
     scenarios = suite.validation_scenarios(seeds)
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = {(plant, k): pool.submit(teacher_return, dict(teacher), plant, s)
+                   for plant in laws for k, s in enumerate(scenarios)}
+        returns = {key: f.result() for key, f in futures.items()}
     out = []
     for plant, law in laws.items():
         pols = [p for p in main_job.classical_policies(plant, extras=False)
                 if p.key in ("passive", law)]
         rows = rollout.run(pols, scenarios, plant, replay=False, progress=False)
         ret = {(r["controller"], r["case"], r["seed"]): r["return"] for r in rows}
-        for s in scenarios:
-            total = teacher_return(teacher, plant, s)
+        for k, s in enumerate(scenarios):
+            total = returns[(plant, k)]
             p = np.array([ret[("passive", s.case, s.seed)]])
             out.append({"plant": plant, "family": _family(s.road_name), "case": s.case,
                         "seed": s.seed, "law": law,
@@ -160,6 +166,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     who.add_argument("--teacher", action="store_true",
                      help="score the recipe's teacher (its MPC, full state) instead; writes "
                           f"{TEACHER_PAIRS}")
+    ap.add_argument("--workers", type=int, default=1,
+                    help="processes for the teacher's episodes (--teacher)")
     ap.add_argument("--records", type=Path, required=True,
                     help="the run's records (config.yml, laws.json); pairs.csv goes here")
     args = ap.parse_args(argv)
@@ -167,7 +175,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     cfg = yaml.safe_load((args.records / "config.yml").read_text())
     laws = {p: laws[p] for p in cfg["plants"]}
     seeds = int(cfg["validation_seeds"])
-    rows = paired_rows(teacher_objectives(cfg["teacher"], laws, seeds) if args.teacher
+    rows = paired_rows(teacher_objectives(cfg["teacher"], laws, seeds, args.workers) if args.teacher
                        else episode_objectives(args.agent, laws, seeds))
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=list(COLUMNS), lineterminator="\n")

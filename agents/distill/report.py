@@ -299,6 +299,13 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
     return lines
 
 
+def _road_phrase(records: Path) -> str:
+    teacher = yaml.safe_load((records / "config.yml").read_text())["teacher"]
+    if teacher.get("road_window"):
+        return ", which predicts the road by an AR(2) fit of the road driven"
+    return "" if not teacher.get("road_tau") else ", which extrapolates the road's rate"
+
+
 def _road_model(path: Path) -> list[str]:
     if not path.is_file():
         return []
@@ -315,6 +322,11 @@ def _road_model(path: Path) -> list[str]:
             "plants (in bold). `rate T`: the rate now, decaying with time constant T [s]; "
             "`ar2 W R`: an AR(2) fit of the last W steps, ridge R towards the 0.1 s decay. "
             f"Command: `{result['command']}`.", "", *road_table(result), ""]
+
+
+def _and(names: Sequence[str]) -> str:
+    quoted = [f"`{n}`" for n in names]
+    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
 
 
 def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
@@ -340,8 +352,7 @@ def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
     unshipped = [n for n in best if not _shipped(n)]
     lines += ["", f"The validation pick between the sensor recipes with preview is `{pick}`. "
               + ("Every recipe is shipped" if not unshipped else
-                 "Every recipe but " + ", ".join(f"`{n}`" for n in unshipped)
-                 + " is shipped")
+                 f"Every recipe but {_and(unshipped)} is shipped")
               + "; `hps-gym evaluate` runs the preview sensor students (its default agents), "
               "the ceiling study every shipped one."]
     for name in best.keys() & DIAGNOSTIC:
@@ -349,12 +360,18 @@ def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
         lines.append(f"`{name}` reads the plant's full state, which a truck does not "
                      f"measure: {gap:+.2f} points on validation against `{pick}`, what the "
                      "sensors cost this student.")
-    for name in [n for n in best if n in SENSORS_ONLY]:
-        lines.append(f"`{name}` reads the sensors without road preview, as the sensors-only "
-                     "agents do: it is not a candidate of the pick between the preview recipes "
-                     "(it has less to go on), and its bar is the best law of each plant "
-                     "(its section above). Its recipe is smaller than the preview recipes' "
-                     "(labels above), so the gap to them mixes the preview with the budget.")
+    blind = [n for n in best if n in SENSORS_ONLY]
+    if blind:
+        one = len(blind) == 1
+        smaller = all(int(best[n]["labels"]) < min(int(best[m]["labels"]) for m in sensors)
+                      for n in blind)
+        lines.append(f"{_and(blind)} read{'s' if one else ''} the sensors without road preview, "
+                     "as the sensors-only agents do: not a candidate of the pick between the "
+                     "preview recipes (less to go on); the bar is the best law of each plant "
+                     "(the sections above)." + (
+                         f" {'Its recipe is' if one else 'Their picked rounds are'} smaller "
+                         "than the preview recipes' (labels above), so the gap to them mixes "
+                         "the preview with the budget." if smaller else ""))
     return [*lines, ""]
 
 
@@ -381,8 +398,9 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
             f" `{n}` reads the plant's full state instead, to show what the sensors cost."
             for n, _, _ in runs if n in DIAGNOSTIC) + "".join(
             f" `{n}` reads the sensors without road preview and imitates the MPC without "
-            "preview" + ("" if _shipped(n) else " (not shipped: see its section)") + "."
-            for n, _, _ in runs if n in SENSORS_ONLY),
+            "preview" + _road_phrase(rec) + ("" if _shipped(n) else
+                                             " (not shipped: see its section)") + "."
+            for n, rec, _ in runs if n in SENSORS_ONLY),
         "",
         "This page: `python -m agents.distill.report`.",
         "",
