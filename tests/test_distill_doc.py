@@ -98,3 +98,23 @@ def test_the_pick_between_the_preview_recipes_leaves_out_the_sensors_only_runs()
         text = "\n".join(_between(runs))
         assert "with preview is `distill-preview`" in text
         assert f"`{sensors_only}` reads the sensors without road preview" in text
+
+
+def test_the_agents_v3_page_states_what_the_sensors_ar_pairs_show():
+    """docs/agents-v3.md: the AR(2) teacher beats the paper plant's law on validation, and
+    its sensors-only student is indistinguishable from the law on both plants."""
+    import csv
+
+    records = ROOT / "docs" / "agents" / "distill" / "mpc-sensors-ar"
+
+    def all_rows(name):
+        with open(records / name) as f:
+            return {r["plant"]: r for r in csv.DictReader(f) if r["family"] == "all"}
+
+    teacher, student = all_rows("teacher_pairs.csv"), all_rows("pairs.csv")
+    assert float(teacher["paper"]["difference_lo"]) > 0
+    for plant in ("paper", "field"):
+        assert float(student[plant]["difference_lo"]) < 0 < float(student[plant]["difference_hi"])
+    page = (ROOT / "docs" / "agents-v3.md").read_text()
+    assert "it beats the paper plant's law on validation" in page
+    assert "indistinguishable from the law on both\n  plants" in page
