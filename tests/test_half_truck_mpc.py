@@ -127,6 +127,44 @@ def test_each_preview_knows_only_its_road():
 
 
 @needs_casadi
+def test_without_a_look_ahead_each_tire_s_unknown_road_is_predicted_from_its_known_road():
+    """road_window: the unknown rows are the quarter car's AR(2) prediction from the last
+    known row of the same tire (the front's now, the rear's a wheelbase ahead of now)."""
+    from hps_gym.optimal.half_truck import HalfTruckMPC, half_truck_scenario
+    from hps_gym.optimal.road_prediction import predicted_rows
+
+    env, _ = _env(duration=1.0)
+    k, horizon = 15, 50
+    for _ in range(k):
+        env.step(np.zeros(2, dtype=np.float32))
+    truth = half_truck_scenario(env, extra_steps=horizon + 1)
+    m, dt = 2 * truth.substeps, env.unwrapped.dt
+    exact = truth.tire_road[k * m:(k + horizon) * m + 1]
+    n = len(exact)
+    known = int(np.floor(env.unwrapped.wheelbase_delay / (dt / m)))
+    for preview in ("wheelbase", "none"):
+        mpc = HalfTruckMPC(env, horizon=horizon, preview=preview, compiled=False,
+                           road_tau=0.1, road_window=30, road_ridge=1e-3)
+        assert mpc.key == f"mpc_{preview}_preview_ar2"
+        mpc.scenario = truth
+        w = mpc._windows(k)
+        rows = np.concatenate([w[0], *[x[1:] for x in w[1:]]])
+        front = predicted_rows(truth.tire_road, 0, k * m, n, m, dt, 0.1, 30, 1e-3)
+        np.testing.assert_array_equal(rows[:, 0:2], front)
+        assert np.ptp(front[:, 0]) > 0  # the bump's rise is extrapolated, not held
+        if preview == "none":
+            np.testing.assert_array_equal(
+                rows[:, 2:4], predicted_rows(truth.tire_road, 2, k * m, n, m, dt, 0.1, 30, 1e-3))
+        else:
+            np.testing.assert_array_equal(rows[:known + 1, 2:4], exact[:known + 1, 2:4])
+            rear = predicted_rows(truth.tire_road, 2, k * m + known, n - known, m, dt, 0.1, 30,
+                                  1e-3)
+            np.testing.assert_array_equal(rows[known + 1:, 2:4], rear[1:])
+    with pytest.raises(ValueError, match="road_window=30.*without preview"):
+        HalfTruckMPC(env, preview="full", road_window=30)
+
+
+@needs_casadi
 def test_bad_mpc_settings_name_the_value():
     from hps_gym.optimal.half_truck import HalfTruckMPC, HalfTruckMPCBatch
 

@@ -96,12 +96,13 @@ def test_the_no_preview_mpc_is_given_the_road_now_and_behind_only(tau, window, r
     if window:
         driven = sc.tire_road[max(0, k - window) * m: k * m + 1: m, 0]
         assert driven.size == k + 1 and driven[-1] == height
-        np.testing.assert_array_equal(windows, ar2_road(driven, rate, s, sc.config.dt, tau,
-                                                             ridge))
+        np.testing.assert_allclose(windows, ar2_road(driven, rate, s, sc.config.dt, tau, ridge),
+                                   rtol=1e-12, atol=1e-15)
         np.testing.assert_allclose(windows[0, 0], [height, rate], rtol=1e-12)
         assert mpc.key == "sqp_ar2"
     else:
-        np.testing.assert_array_equal(windows, extrapolated_road(height, rate, s, tau))
+        np.testing.assert_allclose(windows, extrapolated_road(height, rate, s, tau),
+                                   rtol=1e-12, atol=1e-15)
         np.testing.assert_array_equal(windows[0, 0], [height, rate if tau > 0 else 0.0])
         assert mpc.key == ("sqp_flat" if tau == 0 else "sqp_rate")
     env.close()

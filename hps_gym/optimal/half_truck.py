@@ -16,9 +16,13 @@ one of three road previews (:data:`PREVIEWS`):
 * ``"full"``: the road both tires will feel over the horizon (a perfect look-ahead);
 * ``"wheelbase"``: what a truck can know without a look-ahead sensor: the rear tire's
   road over the horizon as far as the front axle has already driven it (the rear tire is
-  a wheelbase behind), the front tire's road and the rest of the rear's held at the last
-  known height with zero rate;
-* ``"none"``: both tires' roads held at their current height with zero rate.
+  a wheelbase behind), the front tire's road and the rest of the rear's predicted from
+  the last known road;
+* ``"none"``: both tires' roads predicted from the road now and driven.
+
+The prediction is the quarter car's (:func:`hps_gym.optimal.road_prediction.
+predicted_rows`): by default held at the last known height with zero rate; ``road_tau``
+and ``road_window`` as for :class:`hps_gym.optimal.MPC`.
 """
 
 from __future__ import annotations
@@ -33,6 +37,7 @@ from hps_gym import physics as ph
 from hps_gym.half_truck import kernels as hk
 from hps_gym.half_truck import physics as hphys
 from hps_gym.optimal.model import THETA_HEAD, Smoothing, StepModel, _smooth_clip
+from hps_gym.optimal.road_prediction import AR_RIDGE, predicted_rows
 from hps_gym.optimal.sqp import GaussNewtonSQP
 
 __all__ = ["HALF_SLOTS", "PREVIEWS", "HalfTruckMPC", "HalfTruckScenario", "HalfTruckStepModel",
@@ -336,19 +341,27 @@ class HalfTruckMPC:
         compiled: Evaluate the step as compiled C (cached on disk).
         problem: A :class:`GaussNewtonSQP` of the same settings to share (it is
             parametric in the truck's numbers), e.g. between the trucks of a batch.
+        road_tau, road_window, road_ridge: The road's prediction beyond what is known
+            (:class:`hps_gym.optimal.MPC`'s; 0 and 0 with ``preview="full"``).
     """
 
     def __init__(self, env: Any, horizon: int = 20, preview: str = "full",
                  smoothing: Smoothing | None = None, iterations: int = 3,
                  regularisation: float = 0.1, compiled: bool = True,
-                 problem: GaussNewtonSQP | None = None) -> None:
+                 problem: GaussNewtonSQP | None = None, road_tau: float = 0.0,
+                 road_window: int = 0, road_ridge: float = AR_RIDGE) -> None:
         _check_settings(horizon, preview)
+        from hps_gym.optimal.mpc import check_road_model
+
+        self.road = (*check_road_model(road_tau, road_window, preview == "full"),
+                     float(road_ridge))
         base = getattr(env, "unwrapped", env)
         if not callable(getattr(base, "tire_roads", None)):
             raise ValueError("HalfTruckMPC drives one single HPSHalfTruck-v0 env; got "
                              f"{type(base).__name__}")
         self.env, self.horizon, self.preview = env, int(horizon), preview
-        self.key = f"mpc_{preview}_preview"
+        self.key = f"mpc_{preview}_preview" + ("_ar2" if self.road[1] else
+                                               "_rate" if self.road[0] else "")
         self.label = f"MPC ({preview} preview, {self.horizon} steps)"
         self.smoothing, self.iterations = smoothing, int(iterations)
         self.regularisation, self.compiled = float(regularisation), bool(compiled)
@@ -373,17 +386,20 @@ class HalfTruckMPC:
         m = 2 * sc.substeps
         rows = np.arange(k * m, (k + self.horizon) * m + 1)
         road = sc.tire_road[rows].copy()
-        now = sc.tire_road[k * m]
+        dt = self.env.unwrapped.config.dt
+
+        def predict(col: int, row: int, n: int) -> np.ndarray:
+            return predicted_rows(sc.tire_road, col, row, n, m, dt, *self.road)
+
         if self.preview != "full":
-            road[:, 0:2] = [now[0], 0.0]
+            road[:, 0:2] = predict(0, k * m, rows.size)
         if self.preview == "none":
-            road[:, 2:4] = [now[2], 0.0]
+            road[:, 2:4] = predict(2, k * m, rows.size)
         elif self.preview == "wheelbase":
             # known where the front axle has been: stage times up to now + the delay
-            h2 = 0.5 * self.env.unwrapped.config.dt / sc.substeps
-            known = int(np.floor(sc.hp[hphys.DELAY] / h2 + 1e-9))
+            known = int(np.floor(sc.hp[hphys.DELAY] / (dt / m) + 1e-9))
             if known + 1 < rows.size:
-                road[known + 1:, 2:4] = [road[known, 2], 0.0]
+                road[known + 1:, 2:4] = predict(2, k * m + known, rows.size - known)[1:]
         return np.stack([road[j * m:(j + 1) * m + 1] for j in range(self.horizon)])
 
     def _shifted_plan(self, x0: np.ndarray, windows: np.ndarray
@@ -448,11 +464,13 @@ class HalfTruckMPCBatch:
 
     def __init__(self, horizon: int = 20, preview: str = "full",
                  smoothing: Smoothing | None = None, iterations: int = 3,
-                 regularisation: float = 0.1, compiled: bool = True) -> None:
+                 regularisation: float = 0.1, compiled: bool = True, road_tau: float = 0.0,
+                 road_window: int = 0, road_ridge: float = AR_RIDGE) -> None:
         _check_settings(horizon, preview)
         self.kwargs = {"horizon": horizon, "preview": preview, "smoothing": smoothing,
                        "iterations": iterations, "regularisation": regularisation,
-                       "compiled": compiled}
+                       "compiled": compiled, "road_tau": road_tau, "road_window": road_window,
+                       "road_ridge": road_ridge}
         self.mpcs: list[HalfTruckMPC] = []
         self.problem: GaussNewtonSQP | None = None
 

@@ -40,7 +40,7 @@ import numpy as np
 
 from hps_gym.optimal.model import Smoothing, StepModel
 from hps_gym.optimal.nlp import ShootingProblem
-from hps_gym.optimal.road_prediction import AR_RIDGE, ar2_road, extrapolated_road
+from hps_gym.optimal.road_prediction import AR_RIDGE, predicted_rows
 from hps_gym.optimal.scenario import N_PHYS, model_state, rollout, scenario_of
 from hps_gym.optimal.sqp import GaussNewtonSQP
 
@@ -166,13 +166,9 @@ class MPC:
         if self.preview:
             return np.stack([sc.road_window(j) for j in range(k, k + self.horizon)])
         m = 2 * sc.substeps
-        height, rate = sc.tire_road[k * m]
-        dt = sc.config.dt
-        offsets = (np.arange(self.horizon)[:, None] + np.arange(m + 1)[None] / m) * dt
-        if self.road_window:
-            driven = sc.tire_road[max(0, k - self.road_window) * m: k * m + 1: m, 0]
-            return ar2_road(driven, rate, offsets, dt, self.road_tau, self.road_ridge)
-        return extrapolated_road(height, rate, offsets, self.road_tau)
+        rows = predicted_rows(sc.tire_road, 0, k * m, self.horizon * m + 1, m, sc.config.dt,
+                              self.road_tau, self.road_window, self.road_ridge)
+        return np.stack([rows[j * m: (j + 1) * m + 1] for j in range(self.horizon)])
 
     def _state(self, ps: Any) -> tuple[np.ndarray, float]:
         """Model state and last action from a :class:`~hps_gym.envs.quarter_car.PlantState`."""

@@ -23,7 +23,7 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
 __all__ = ["AR_RIDGE", "ar2_coefficients", "ar2_road", "decaying_rate_coefficients",
-           "extrapolated_road"]
+           "extrapolated_road", "predicted_rows"]
 
 AR_RIDGE = 0.01
 """The AR(2) fit's ridge weight towards its prior, relative to the window's regressor
@@ -110,3 +110,31 @@ def ar2_road(history: np.ndarray, rate: float, offsets: np.ndarray, dt: float, t
     slopes[0] = rate
     spline = CubicHermiteSpline(np.arange(heights.size) * dt, heights, slopes)
     return np.stack([spline(s), spline(s, 1)], axis=-1)
+
+
+def predicted_rows(tire_road: np.ndarray, col: int, row: int, n_rows: int, m: int,
+                   dt: float, tau: float, window: int = 0, ridge: float = AR_RIDGE
+                   ) -> np.ndarray:
+    """One tire's road at rows ``row ... row + n_rows - 1`` of a tire-road table, predicted
+    from the rows up to ``row`` only.
+
+    Args:
+        tire_road: The table (rows at the RK4 stage times, ``m`` per control step).
+        col: The height's column (the rate is ``col + 1``).
+        row: The last known row (the prediction's offset 0).
+        n_rows: Rows to predict, ``row`` included.
+        m: Rows per control step.
+        dt: The control interval [s].
+        tau: The rate's decay time constant [s] (:func:`extrapolated_road`).
+        window: Control steps driven that :func:`ar2_road` is fitted to (0: no fit).
+        ridge: The fit's relative ridge weight.
+
+    Returns:
+        ``(n_rows, 2)``: height and rate.
+    """
+    height, rate = tire_road[row, col], tire_road[row, col + 1]
+    offsets = np.arange(n_rows) * (dt / m)
+    if not window:
+        return extrapolated_road(height, rate, offsets, tau)
+    first = row - min(window, row // m) * m
+    return ar2_road(tire_road[first: row + 1: m, col], rate, offsets, dt, tau, ridge)
