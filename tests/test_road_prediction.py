@@ -162,3 +162,18 @@ def test_the_road_model_study_picks_the_best_mean_and_renders_it():
     lines = render({**result, "rows": rows})
     assert lines[2] == "| best law | +11.00 | +11.00 | +11.00 | +11.00 | +11.00 |"
     assert lines[5] == "| **ar2 50 0.01** | +13.50 | +13.50 | +13.50 | +13.50 | +13.50 |"
+
+
+def test_the_shipped_ar_road_model_is_the_study_s_pick_and_the_recipe_s_teacher():
+    import json
+    from pathlib import Path
+
+    from agents.distill.config import load_recipe
+    from agents.distill.road_model import MODELS
+    from hps_gym.optimal.road_prediction import AR_ROAD
+
+    root = Path(__file__).resolve().parents[1]
+    study = json.loads((root / "docs" / "agents" / "distill" / "road_model.json").read_text())
+    assert MODELS[study["pick"]] == AR_ROAD
+    teacher = load_recipe("distill/mpc_sensors_ar").teacher
+    assert {k: getattr(teacher, k) for k in AR_ROAD} == AR_ROAD and not teacher.preview

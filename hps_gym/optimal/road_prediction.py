@@ -22,12 +22,16 @@ import math
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
-__all__ = ["AR_RIDGE", "ar2_coefficients", "ar2_road", "decaying_rate_coefficients",
+__all__ = ["AR_RIDGE", "AR_ROAD", "ar2_coefficients", "ar2_road", "decaying_rate_coefficients",
            "extrapolated_road", "predicted_rows"]
 
 AR_RIDGE = 0.01
 """The AR(2) fit's ridge weight towards its prior, relative to the window's regressor
 energy (``sum y[n]^2 + y[n-1]^2``)."""
+AR_ROAD = {"road_tau": 0.1, "road_window": 100, "road_ridge": 0.001}
+"""The road model picked for the no-preview MPC on training roads (``python -m
+agents.distill.road_model``, ``docs/agents/distill/road_model.json``): an AR(2) fit of the
+last 1 s driven, ridge 0.001 towards a rate decaying with 0.1 s (``MPC`` keywords)."""
 
 
 def extrapolated_road(height: float, rate: float, offsets: np.ndarray, tau: float

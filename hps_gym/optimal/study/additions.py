@@ -8,6 +8,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from hps_gym.optimal.road_prediction import AR_ROAD
 from hps_gym.optimal.study.cases import FIGURE_SCENARIO, case_of
 from hps_gym.optimal.study.figure import (
     figure_caption,
@@ -89,26 +90,35 @@ def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, vers
               horizon, mpc)
 
 
-FAST_MPC = ("sqp_preview", "sqp_flat")
-"""The fast MPC's rows (:func:`add_fast_mpc`)."""
+FAST_MPC: dict[str, dict[str, Any]] = {
+    "sqp_preview": {"preview": True}, "sqp_flat": {"preview": False},
+    "sqp_ar2": {"preview": False, **AR_ROAD}}
+"""The fast MPC's rows (:func:`add_fast_mpc`): ``MPC`` keywords by row key (``sqp_ar2``:
+without preview, the road predicted by :data:`hps_gym.optimal.road_prediction.AR_ROAD`)."""
 
 
-def add_fast_mpc(data: Path, out: Path, command: str, version: str, horizon: int) -> None:
-    """Add (or replace) the fast MPC's rows (:data:`FAST_MPC`: Gauss-Newton SQP, with and
-    without preview, the committed horizon) in the results folder ``data`` and rewrite
-    ``out/ceiling.md`` and its figure; the ceiling is not solved again.
+def add_fast_mpc(data: Path, out: Path, command: str, version: str, horizon: int,
+                 keys: Sequence[str] = tuple(FAST_MPC)) -> None:
+    """Add (or replace) the fast MPC's rows ``keys`` of :data:`FAST_MPC` (Gauss-Newton SQP,
+    the committed horizon) in the results folder ``data`` and rewrite ``out/ceiling.md``;
+    the ceiling is not solved again, nor the figure redrawn.
 
     Raises:
-        SystemExit: As :func:`add_agents`.
+        SystemExit: As :func:`add_agents`, or a key not in :data:`FAST_MPC`.
     """
     from hps_gym.optimal.scenario import make_scenario
 
+    bad = [k for k in keys if k not in FAST_MPC]
+    if bad or not keys:
+        raise SystemExit(f"--add-fast-mpc: unknown row(s) {bad}; valid: {list(FAST_MPC)}")
+
     def rows_of(case: Any, j_p: float, j_b: float, j_c: float) -> list[tuple[dict, Any]]:
         sc = make_scenario(case.env_kwargs, case.road)
-        return [fast_mpc_row(case, sc, preview, h, j_p, j_b, j_c) for preview in (True, False)]
+        return [fast_mpc_row(case, sc, horizon=h, j_p=j_p, j_b=j_b, j_c=j_c, **FAST_MPC[k])
+                for k in keys]
 
     h = _mpc_horizon([typed(r) for r in read_rows(data / CSV_NAME)], horizon)
-    _add_rows(data, out, rows_of, list(FAST_MPC), command, version, horizon, True,
+    _add_rows(data, out, rows_of, list(keys), command, version, horizon, True,
               figure=False)
 
 

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from hps_gym.cli import plain
-from hps_gym.optimal.study.additions import add_agents, add_fast_mpc, load_agents
+from hps_gym.optimal.study.additions import FAST_MPC, add_agents, add_fast_mpc, load_agents
 from hps_gym.optimal.study.cases import FIGURE_SCENARIO, cases
 from hps_gym.optimal.study.figure import figure_caption, figure_histories, write_figure
 from hps_gym.optimal.study.files import (
@@ -64,10 +64,12 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
     ap.add_argument("--add-agents", action="store_true",
                     help="only add (or replace) the --agents rows in the results of "
                          "--data-out and rewrite --out's ceiling.md and figure (no solve)")
-    ap.add_argument("--add-fast-mpc", action="store_true",
-                    help="only add (or replace) the fast MPC's rows (Gauss-Newton SQP, "
-                         "sqp_preview and sqp_flat, with their step latency) in the results "
-                         "of --data-out and rewrite --out's ceiling.md (no ceiling solve)")
+    ap.add_argument("--add-fast-mpc", nargs="?", const=",".join(FAST_MPC), default=None,
+                    metavar="ROW[,ROW...]",
+                    help="only add (or replace) the fast MPC's rows (Gauss-Newton SQP; "
+                         f"default all of {', '.join(FAST_MPC)}, with their step latency) in "
+                         "the results of --data-out and rewrite --out's ceiling.md (no "
+                         "ceiling solve)")
     ap.add_argument("--no-compile", action="store_true",
                     help="solve on CasADi's virtual machine instead of compiled C (slower, the "
                          "same results; the compiled NLPs are cached, hps_gym.optimal.codegen)")
@@ -97,7 +99,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
         (argv if argv is not None else sys.argv[1:]))
     version = git_version()  # the code that runs, read before it runs
     if args.add_fast_mpc:
-        add_fast_mpc(args.data_out, args.out, command.strip(), version, args.horizon)
+        add_fast_mpc(args.data_out, args.out, command.strip(), version, args.horizon,
+                     [k.strip() for k in args.add_fast_mpc.split(",") if k.strip()])
         return 0
     agents = load_agents(args.agents)
     if args.add_agents:

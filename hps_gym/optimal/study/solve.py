@@ -61,28 +61,30 @@ COMPILED = {"on": True}
 turns it off)."""
 
 
-def run_mpc(scenario: Any, preview: bool, horizon: int, solver: str = "ipopt"
-            ) -> tuple[Any, Any]:
+def run_mpc(scenario: Any, preview: bool, horizon: int, solver: str = "ipopt",
+            **road: Any) -> tuple[Any, Any]:
     """Exact-env episode of full-state MPC (``solver``: ``"ipopt"``, the committed rows
-    ``mpc_*``, or ``"sqp"``, the fast MPC's ``sqp_*``): (rollout, the MPC with its
-    times)."""
+    ``mpc_*``, or ``"sqp"``, the fast MPC's ``sqp_*``; ``road``: its road model without
+    preview, ``road_tau`` etc.): (rollout, the MPC with its times)."""
     from hps_gym.optimal.mpc import MPC
     from hps_gym.optimal.scenario import rollout
 
     env = scenario.make_env()
-    mpc = MPC(env, horizon=horizon, preview=preview, compiled=COMPILED["on"], solver=solver)
+    mpc = MPC(env, horizon=horizon, preview=preview, compiled=COMPILED["on"], solver=solver,
+              **road)
     ro = rollout(scenario, policy=lambda obs: mpc.predict(obs)[0], env=env)
     env.close()
     return ro, mpc
 
 
 def fast_mpc_row(case: Case, scenario: Any, preview: bool, horizon: int, j_p: float,
-                 j_b: float, j_c: float) -> tuple[dict[str, Any], Any]:
-    """The fast MPC's row ``sqp_preview`` or ``sqp_flat`` of one scenario with its
+                 j_b: float, j_c: float, **road: Any) -> tuple[dict[str, Any], Any]:
+    """The fast MPC's row (``sqp_preview``, ``sqp_flat``, or with a ``road`` model
+    ``sqp_rate`` / ``sqp_ar2``) of one scenario with its
     yardsticks and the latency of a control step (the whole ``predict``: p50, p99 and max
     after the first step, which builds the solver; the mean solve time and real-time factor
     over the same steps); and its rollout."""
-    ro, m = run_mpc(scenario, preview, horizon, solver="sqp")
+    ro, m = run_mpc(scenario, preview, horizon, solver="sqp", **road)
     steps = np.asarray(m.step_times[1:]) * 1e3
     note = (f"horizon {horizon} steps; Gauss-Newton SQP, {m.sqp_iterations} QPs per step; "
             f"step p50 {np.percentile(steps, 50):.2f} ms, p99 {np.percentile(steps, 99):.2f} "

@@ -22,7 +22,8 @@ __all__ = ["TABLE_COLUMNS", "agent_controllers", "family_means", "summary_table"
 
 TABLE_COLUMNS = (("best_constant", "best fixed"), ("best_law", "best law"),
                  ("mpc_preview", "MPC preview"), ("mpc_flat", "MPC no preview"),
-                 ("sqp_preview", "fast MPC preview"), ("sqp_flat", "fast MPC no preview"))
+                 ("sqp_preview", "fast MPC preview"), ("sqp_flat", "fast MPC no preview"),
+                 ("sqp_ar2", "fast MPC no preview, AR(2) road"))
 """Controllers of the summary tables (then the agents), with their column labels."""
 
 
