@@ -166,9 +166,12 @@ def write_markdown(path: Path, rows: list[dict[str, Any]], prov: dict[str, Any],
         "(the same for every scenario). MPC is full-state (it reads the plant's exact state) "
         f"with a horizon of {horizon} control steps ({horizon * 0.01:.2f} s at dt = 0.01 s); "
         "with preview it knows the road over the horizon, without it the road is held at "
-        "its current height; both read the episode's reward scales 1/a_ref and 1/F_ref "
-        "(from a passive run over the whole episode) and scale their NLP by a full passive "
-        "rollout, information a truck does not have.",
+        "its current height (the fast MPC's `AR(2) road` row: predicted by an AR(2) fit of "
+        "the last 1 s driven, `hps_gym.optimal.road_prediction.AR_ROAD`; from rest, on "
+        "these short episodes it has less road behind it than in a long one); all read the "
+        "episode's reward scales 1/a_ref and 1/F_ref (from a passive run over the whole "
+        "episode) and scale their NLP by a full passive rollout, information a truck does "
+        "not have.",
     ]
     if agent_controllers(rows):
         lines += ["", "An agent (`agent:NAME`, a shipped policy of `agents/pretrained`) "
