@@ -16,6 +16,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from hps_gym.optimal.road_prediction import AR_RIDGE
+
 from ..callbacks import OBSERVATION_KEYS
 from ..config.files import config_path, read_yaml
 from ..config.schema import ConfigError
@@ -35,7 +37,7 @@ class TeacherConfig:
         iterations: QP iterations per step of the SQP.
         compiled: Evaluate the model as compiled C (built at first use and cached).
         road_tau: Without preview, the time constant [s] of the road rate's
-            extrapolation (:func:`hps_gym.optimal.mpc.extrapolated_road`; 0: held flat,
+            extrapolation (:func:`hps_gym.optimal.road_prediction.extrapolated_road`; 0: held flat,
             ``.inf``: a constant rate).
         road_window: Without preview, the control steps of road driven an AR(2)
             predictor is fitted to (:func:`hps_gym.optimal.road_prediction.ar2_road`;
@@ -50,7 +52,7 @@ class TeacherConfig:
     compiled: bool = True
     road_tau: float = 0.0
     road_window: int = 0
-    road_ridge: float = 0.01
+    road_ridge: float = AR_RIDGE
 
 
 @dataclass(frozen=True)

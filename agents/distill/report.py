@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from hps_gym.optimal.road_prediction import AR_RIDGE
+
 __all__ = ["render", "main"]
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -72,7 +74,7 @@ def _recipe(cfg: dict[str, Any]) -> list[str]:
     t, f = cfg["teacher"], cfg["fit"]
     kw = cfg["env_kwargs"]
     tau, win = float(t.get("road_tau", 0.0)), int(t.get("road_window", 0))
-    ridge = float(t.get("road_ridge", 0.01))
+    ridge = float(t.get("road_ridge", AR_RIDGE))
     road = "the road over the horizon" if t["preview"] else \
         "the road under the tire now, predicted flat over the horizon" if tau == 0 else \
         ("the road's height and rate under the tire now, the rate extrapolated over the "

@@ -362,7 +362,9 @@ class HalfTruckMPC:
         self.env, self.horizon, self.preview = env, int(horizon), preview
         self.key = f"mpc_{preview}_preview" + ("_ar2" if self.road[1] else
                                                "_rate" if self.road[0] else "")
-        self.label = f"MPC ({preview} preview, {self.horizon} steps)"
+        self.label = f"MPC ({preview} preview, {self.horizon} steps" + (
+            f", road AR(2) over {self.road[1]} steps)" if self.road[1] else
+            f", road rate tau {self.road[0]:g} s)" if self.road[0] else ")")
         self.smoothing, self.iterations = smoothing, int(iterations)
         self.regularisation, self.compiled = float(regularisation), bool(compiled)
         self.problem: GaussNewtonSQP | None = problem
