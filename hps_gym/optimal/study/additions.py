@@ -114,7 +114,8 @@ def add_fast_mpc(data: Path, out: Path, command: str, version: str, horizon: int
 
     def rows_of(case: Any, j_p: float, j_b: float, j_c: float) -> list[tuple[dict, Any]]:
         sc = make_scenario(case.env_kwargs, case.road)
-        return [fast_mpc_row(case, sc, horizon=h, j_p=j_p, j_b=j_b, j_c=j_c, **FAST_MPC[k])
+        return [fast_mpc_row(case, sc, FAST_MPC[k]["preview"], h, j_p, j_b, j_c,
+                             road={n: v for n, v in FAST_MPC[k].items() if n != "preview"})
                 for k in keys]
 
     h = _mpc_horizon([typed(r) for r in read_rows(data / CSV_NAME)], horizon)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -62,29 +62,30 @@ turns it off)."""
 
 
 def run_mpc(scenario: Any, preview: bool, horizon: int, solver: str = "ipopt",
-            **road: Any) -> tuple[Any, Any]:
+            road: Mapping[str, Any] | None = None) -> tuple[Any, Any]:
     """Exact-env episode of full-state MPC (``solver``: ``"ipopt"``, the committed rows
     ``mpc_*``, or ``"sqp"``, the fast MPC's ``sqp_*``; ``road``: its road model without
-    preview, ``road_tau`` etc.): (rollout, the MPC with its times)."""
+    preview, ``MPC``'s ``road_tau`` etc.): (rollout, the MPC with its times)."""
     from hps_gym.optimal.mpc import MPC
     from hps_gym.optimal.scenario import rollout
 
     env = scenario.make_env()
     mpc = MPC(env, horizon=horizon, preview=preview, compiled=COMPILED["on"], solver=solver,
-              **road)
+              **dict(road or {}))
     ro = rollout(scenario, policy=lambda obs: mpc.predict(obs)[0], env=env)
     env.close()
     return ro, mpc
 
 
 def fast_mpc_row(case: Case, scenario: Any, preview: bool, horizon: int, j_p: float,
-                 j_b: float, j_c: float, **road: Any) -> tuple[dict[str, Any], Any]:
+                 j_b: float, j_c: float, road: Mapping[str, Any] | None = None
+                 ) -> tuple[dict[str, Any], Any]:
     """The fast MPC's row (``sqp_preview``, ``sqp_flat``, or with a ``road`` model
     ``sqp_rate`` / ``sqp_ar2``) of one scenario with its
     yardsticks and the latency of a control step (the whole ``predict``: p50, p99 and max
     after the first step, which builds the solver; the mean solve time and real-time factor
     over the same steps); and its rollout."""
-    ro, m = run_mpc(scenario, preview, horizon, solver="sqp", **road)
+    ro, m = run_mpc(scenario, preview, horizon, solver="sqp", road=road)
     steps = np.asarray(m.step_times[1:]) * 1e3
     note = (f"horizon {horizon} steps; Gauss-Newton SQP, {m.sqp_iterations} QPs per step; "
             f"step p50 {np.percentile(steps, 50):.2f} ms, p99 {np.percentile(steps, 99):.2f} "
