@@ -177,3 +177,14 @@ def test_the_shipped_ar_road_model_is_the_study_s_pick_and_the_recipe_s_teacher(
     assert MODELS[study["pick"]] == AR_ROAD
     teacher = load_recipe("distill/mpc_sensors_ar").teacher
     assert {k: getattr(teacher, k) for k in AR_ROAD} == AR_ROAD and not teacher.preview
+
+
+def test_the_study_s_laws_are_the_validation_best_laws():
+    import json
+    from pathlib import Path
+
+    from agents.distill.road_model import LAWS
+
+    laws = Path(__file__).resolve().parents[1] / "docs" / "agents" / "distill" / \
+        "mpc-sensors-ar" / "laws.json"
+    assert json.loads(laws.read_text())["best_law"] == LAWS
