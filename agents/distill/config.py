@@ -16,7 +16,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from hps_gym.optimal.road_prediction import AR_RIDGE
+from hps_gym.optimal.road_prediction import AR_RIDGE, check_road_model
 
 from ..callbacks import OBSERVATION_KEYS
 from ..config.files import config_path, read_yaml
@@ -145,16 +145,11 @@ def _check(c: DistillConfig) -> None:
             raise ConfigError(f"{name}={getattr(c, name)!r} must be a positive integer")
     if c.teacher.horizon < 1 or c.teacher.iterations < 1:
         raise ConfigError("teacher.horizon and teacher.iterations must be positive")
-    tau = float(c.teacher.road_tau)
-    if not tau >= 0.0 or (c.teacher.preview and tau != 0.0):
-        raise ConfigError(f"teacher.road_tau={c.teacher.road_tau!r} must be >= 0 [s], and 0 "
-                          "with teacher.preview (the road over the horizon is known)")
-    win = c.teacher.road_window
-    if int(win) != win or win < 0 or (c.teacher.preview and win != 0):
-        raise ConfigError(f"teacher.road_window={win!r} must be a whole number of steps >= 0, "
-                          "and 0 with teacher.preview (the road over the horizon is known)")
-    if not float(c.teacher.road_ridge) >= 0.0:
-        raise ConfigError(f"teacher.road_ridge={c.teacher.road_ridge!r} must be >= 0")
+    t = c.teacher
+    try:
+        check_road_model(t.road_tau, t.road_window, t.road_ridge, t.preview)
+    except ValueError as exc:
+        raise ConfigError(f"teacher.{exc}") from None
     if len(c.beta) != c.rounds or any(not 0.0 <= b <= 1.0 for b in c.beta):
         raise ConfigError(f"beta={list(c.beta)} must hold one probability in [0, 1] per round "
                           f"(rounds={c.rounds})")

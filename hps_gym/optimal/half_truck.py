@@ -37,7 +37,7 @@ from hps_gym import physics as ph
 from hps_gym.half_truck import kernels as hk
 from hps_gym.half_truck import physics as hphys
 from hps_gym.optimal.model import THETA_HEAD, Smoothing, StepModel, _smooth_clip
-from hps_gym.optimal.road_prediction import AR_RIDGE, predicted_rows
+from hps_gym.optimal.road_prediction import AR_RIDGE, check_road_model, predicted_rows
 from hps_gym.optimal.sqp import GaussNewtonSQP
 
 __all__ = ["HALF_SLOTS", "PREVIEWS", "HalfTruckMPC", "HalfTruckScenario", "HalfTruckStepModel",
@@ -351,10 +351,7 @@ class HalfTruckMPC:
                  problem: GaussNewtonSQP | None = None, road_tau: float = 0.0,
                  road_window: int = 0, road_ridge: float = AR_RIDGE) -> None:
         _check_settings(horizon, preview)
-        from hps_gym.optimal.mpc import check_road_model
-
-        self.road = (*check_road_model(road_tau, road_window, preview == "full"),
-                     float(road_ridge))
+        self.road = check_road_model(road_tau, road_window, road_ridge, preview == "full")
         base = getattr(env, "unwrapped", env)
         if not callable(getattr(base, "tire_roads", None)):
             raise ValueError("HalfTruckMPC drives one single HPSHalfTruck-v0 env; got "

@@ -32,7 +32,6 @@ What it knows (label it so in any comparison):
 
 from __future__ import annotations
 
-import math
 import time
 from typing import Any
 
@@ -40,7 +39,7 @@ import numpy as np
 
 from hps_gym.optimal.model import Smoothing, StepModel
 from hps_gym.optimal.nlp import ShootingProblem
-from hps_gym.optimal.road_prediction import AR_RIDGE, predicted_rows
+from hps_gym.optimal.road_prediction import AR_RIDGE, check_road_model, predicted_rows
 from hps_gym.optimal.scenario import N_PHYS, model_state, rollout, scenario_of
 from hps_gym.optimal.sqp import GaussNewtonSQP
 
@@ -106,11 +105,8 @@ class MPC:
         self.env = env
         self.horizon = int(horizon)
         self.preview = bool(preview)
-        self.road_tau, self.road_window = check_road_model(road_tau, road_window,
-                                                           self.preview)
-        self.road_ridge = float(road_ridge)
-        if not self.road_ridge >= 0.0:
-            raise ValueError(f"road_ridge={road_ridge!r} must be >= 0")
+        self.road_tau, self.road_window, self.road_ridge = check_road_model(
+            road_tau, road_window, road_ridge, self.preview)
         self.solver = solver
         what = "preview" if self.preview else "ar2" if self.road_window else \
             "flat" if self.road_tau == 0 else "rate"
@@ -272,24 +268,6 @@ class MPC:
             f", road_tau={self.road_tau:g}, road_window={self.road_window}, " \
             f"road_ridge={self.road_ridge:g}"
         return f"MPC(horizon={self.horizon}, preview={self.preview}{road})"
-
-
-def check_road_model(road_tau: Any, road_window: Any, preview: bool) -> tuple[float, int]:
-    """``(road_tau, road_window)`` as numbers, or ValueError naming the bad one (NaN or
-    negative, a window not a whole number of steps, or either set with preview, where the
-    road over the horizon is known)."""
-    tau = float(road_tau)
-    if math.isnan(tau) or tau < 0:
-        raise ValueError(f"road_tau={road_tau!r} must be >= 0 [s] (0: the road held flat, "
-                         "inf: its rate held constant)")
-    if int(road_window) != road_window or road_window < 0:
-        raise ValueError(f"road_window={road_window!r} must be a whole number of control "
-                         "steps >= 0 (0: no AR(2) fit)")
-    for name, value in (("road_tau", road_tau), ("road_window", road_window)):
-        if preview and value != 0:
-            raise ValueError(f"{name}={value!r} applies without preview only: with "
-                             "preview=True the road over the horizon is known")
-    return tau, int(road_window)
 
 
 def rollout_scale(scenario: Any) -> np.ndarray:

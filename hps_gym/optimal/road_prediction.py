@@ -18,11 +18,13 @@ driven. Two predictors of the road ahead, both causal:
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
-__all__ = ["AR_RIDGE", "AR_ROAD", "ar2_coefficients", "ar2_road", "decaying_rate_coefficients",
+__all__ = ["AR_RIDGE", "AR_ROAD", "ar2_coefficients", "ar2_road", "check_road_model",
+           "decaying_rate_coefficients",
            "extrapolated_road", "predicted_rows"]
 
 AR_RIDGE = 0.01
@@ -32,6 +34,27 @@ AR_ROAD = {"road_tau": 0.1, "road_window": 100, "road_ridge": 0.001}
 """The road model picked for the no-preview MPC on training roads (``python -m
 agents.distill.road_model``, ``docs/agents/distill/road_model.json``): an AR(2) fit of the
 last 1 s driven, ridge 0.001 towards a rate decaying with 0.1 s (``MPC`` keywords)."""
+
+
+def check_road_model(road_tau: Any, road_window: Any, road_ridge: Any, preview: bool
+                     ) -> tuple[float, int, float]:
+    """``(road_tau, road_window, road_ridge)`` as numbers, or ValueError naming the bad one
+    (NaN or negative, a window not a whole number of steps, or a road model set with
+    preview, where the road over the horizon is known)."""
+    tau = float(road_tau)
+    if math.isnan(tau) or tau < 0:
+        raise ValueError(f"road_tau={road_tau!r} must be >= 0 [s] (0: the road held flat, "
+                         "inf: its rate held constant)")
+    if int(road_window) != road_window or road_window < 0:
+        raise ValueError(f"road_window={road_window!r} must be a whole number of control "
+                         "steps >= 0 (0: no AR(2) fit)")
+    if not float(road_ridge) >= 0.0:
+        raise ValueError(f"road_ridge={road_ridge!r} must be >= 0")
+    for name, value in (("road_tau", road_tau), ("road_window", road_window)):
+        if preview and value != 0:
+            raise ValueError(f"{name}={value!r} applies without preview only: with "
+                             "preview=True the road over the horizon is known")
+    return tau, int(road_window), float(road_ridge)
 
 
 def extrapolated_road(height: float, rate: float, offsets: np.ndarray, tau: float
