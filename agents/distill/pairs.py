@@ -87,13 +87,14 @@ def teacher_objectives(teacher: Mapping[str, Any], laws: Mapping[str, str], seed
     in its own env (in ``workers`` processes), against the passive strut on the same
     episode. What a student of that teacher could at best imitate."""
     from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
 
     from hps_gym.analysis import main_job, rollout, suite
 
     from ..callbacks import objective_score
 
     scenarios = suite.validation_scenarios(seeds)
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
         futures = {(plant, k): pool.submit(teacher_return, dict(teacher), plant, s)
                    for plant in laws for k, s in enumerate(scenarios)}
         returns = {key: f.result() for key, f in futures.items()}

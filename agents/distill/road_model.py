@@ -24,6 +24,7 @@ import os
 import sys
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
@@ -80,7 +81,7 @@ def sweep(models: Sequence[str] = tuple(MODELS), plants: Sequence[str] = ("paper
     from ..callbacks import objective_score
 
     jobs = [(p, m) for p in plants for m in models]
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
         refs = {p: pool.submit(_reference_returns, p, seed, duration) for p in plants}
         futs = {j: pool.submit(_teacher_returns, *j, seed, duration) for j in jobs}
         refs = {p: f.result() for p, f in refs.items()}

@@ -221,7 +221,11 @@ def run_case(case: Case, horizon: int, mpc: bool, agents: dict[str, Any] | None 
 
 
 _SOLVE: dict[str, Any] = {}
-"""The solve a forked worker runs (set by :func:`solve_all` before the fork)."""
+"""The solve a worker runs (set by :func:`_init_solve` in each worker)."""
+
+
+def _init_solve(horizon: int, mpc: bool, agents: dict[str, Any] | None) -> None:
+    _SOLVE.update(horizon=horizon, mpc=mpc, agents=agents)
 
 
 def _solve_one(case: Case) -> tuple[Case, list[dict[str, Any]], dict, float]:
@@ -233,14 +237,17 @@ def _solve_one(case: Case) -> tuple[Case, list[dict[str, Any]], dict, float]:
 def solve_all(todo: Sequence[Case], horizon: int, mpc: bool, agents: dict[str, Any] | None,
               jobs: int = 1) -> Any:
     """:func:`run_case` of every scenario, in order: ``(case, rows, data, wall time [s])``
-    as each one finishes, from ``jobs`` forked worker processes (1: in this process)."""
+    as each one finishes, from ``jobs`` worker processes (1: in this process). The workers
+    are spawned, not forked: a fork of a process that runs threads (torch, BLAS) can
+    leave a child waiting on a lock no thread will release."""
     import multiprocessing
 
-    _SOLVE.update(horizon=horizon, mpc=mpc, agents=agents)
-    if jobs <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+    if jobs <= 1:
+        _init_solve(horizon, mpc, agents)
         yield from (_solve_one(c) for c in todo)
         return
-    with multiprocessing.get_context("fork").Pool(jobs) as pool:
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(jobs, initializer=_init_solve, initargs=(horizon, mpc, agents)) as pool:
         yield from pool.imap(_solve_one, todo, chunksize=1)
 
 
