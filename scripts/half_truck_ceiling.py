@@ -5,6 +5,9 @@ Writes the record (JSON) and its table (the same name, ``.md``):
 
     NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 python scripts/half_truck_ceiling.py \
         --gains docs/evaluation/half_truck/run.json --out docs/optimal/half_truck_ceiling.json
+
+``--add-road-models`` runs only the MPC rows with the AR(2) road model on the episodes of
+the record at ``--out`` and adds them to it (minutes; the ceiling is not solved again).
 """
 
 import argparse
@@ -14,19 +17,26 @@ from pathlib import Path
 
 from hps_gym.analysis.processes import job_count
 from hps_gym.files import write_atomic
-from hps_gym.optimal.study.half_truck_ceiling import measure, render
+from hps_gym.optimal.study.half_truck_ceiling import add_road_models, measure, render
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(prog="python scripts/half_truck_ceiling.py")
-    ap.add_argument("--gains", type=Path, required=True,
+    ap.add_argument("--gains", type=Path,
                     help="run.json of the half-truck evaluation (its tuning records)")
     ap.add_argument("--out", type=Path, required=True, help="the record (.json)")
     ap.add_argument("--plants", default="paper,field")
+    ap.add_argument("--add-road-models", action="store_true",
+                    help="add the AR(2) road model's MPC rows to the record at --out")
     args = ap.parse_args()
-    plants = [p.strip() for p in args.plants.split(",") if p.strip()]
-    records = json.loads(args.gains.read_text())["tuning"]
     command = " ".join(["python scripts/half_truck_ceiling.py", *sys.argv[1:]])
-    record = measure(records, plants, job_count(len(plants), None), command)
+    if args.add_road_models:
+        record = add_road_models(json.loads(args.out.read_text()), command)
+    elif args.gains is None:
+        ap.error("--gains is needed to run the study (or --add-road-models)")
+    else:
+        plants = [p.strip() for p in args.plants.split(",") if p.strip()]
+        records = json.loads(args.gains.read_text())["tuning"]
+        record = measure(records, plants, job_count(len(plants), None), command)
     write_atomic(args.out, json.dumps(record, indent=1) + "\n")
     write_atomic(args.out.with_suffix(".md"), render(record))
     print(render(record))

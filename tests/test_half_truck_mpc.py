@@ -257,11 +257,13 @@ def test_the_committed_ceiling_study_is_its_record_rendered():
     import json
     from pathlib import Path
 
-    from hps_gym.optimal.study.half_truck_ceiling import CONTROLLERS, closed, render
+    from hps_gym.optimal.study.half_truck_ceiling import AR_ROWS, closed, columns, render
 
     base = Path(__file__).resolve().parents[1] / "docs" / "optimal" / "half_truck_ceiling"
     record = json.loads(base.with_suffix(".json").read_text())
     assert render(record) == base.with_suffix(".md").read_text()
+    cols = columns(record["rows"])
+    assert set(AR_ROWS) <= set(cols)
     for row in record["rows"]:
-        assert row["ceiling"] >= max(row[k] for k in CONTROLLERS[:-1]) - 1e-9
+        assert row["ceiling"] >= max(row[k] for k in cols[:-1]) - 1e-9
         assert closed(row, "ceiling") == pytest.approx(1.0)

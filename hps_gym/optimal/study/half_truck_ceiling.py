@@ -23,7 +23,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["CONTROLLERS", "EPISODES", "LOADS", "closed", "render", "run_plant"]
+__all__ = ["AR_ROWS", "CONTROLLERS", "EPISODES", "LOADS", "add_road_models", "closed",
+           "columns", "render", "run_plant"]
 
 EPISODES: tuple[tuple[str, dict[str, Any], float], ...] = (
     ("bump 8 m/s", {"type": "half_sine", "height": 0.1, "length": 1.0, "speed": 8.0,
@@ -38,6 +39,10 @@ CONTROLLERS = ("passive", "best_fixed", "law", "law_wheelbase", "mpc_none", "mpc
                "mpc_full", "ceiling")
 """The columns of a row, in order (``law``: the plant's best law per strut)."""
 WHEELBASE_PREVIEW = (0.03, 0.1, 0.2)
+AR_ROWS = {"mpc_none_ar2": "none", "mpc_wheelbase_ar2": "wheelbase"}
+"""The MPC rows that predict the road the preview does not give by AR(2)
+(:data:`hps_gym.optimal.road_prediction.AR_ROAD`), added to a record by
+:func:`add_road_models`: row key to preview."""
 
 
 def _env_kwargs(plant: str, load: str, duration: float) -> dict[str, Any]:
@@ -63,7 +68,6 @@ def run_plant(plant: str, record: Mapping[str, Any], episodes: Sequence[tuple] =
     """
     from hps_gym.analysis.half_truck.policies import PREVIEW, predictor
     from hps_gym.optimal import half_truck_ceiling as hc
-    from hps_gym.optimal.half_truck import HalfTruckMPC
 
     best = record["best_law"]
     gains = record["laws"][best]["gains"]
@@ -89,16 +93,7 @@ def run_plant(plant: str, record: Mapping[str, Any], episodes: Sequence[tuple] =
                 acts, out[key] = hc.closed_loop(kw, road, 0, make)
                 starts[key] = acts
             for preview in ("none", "wheelbase", "full"):
-                mpcs: list[Any] = []
-
-                def make(e: Any, preview: str = preview, sink: list = mpcs) -> Any:
-                    sink.append(HalfTruckMPC(e, preview=preview))
-                    return sink[-1]
-
-                acts, out[f"mpc_{preview}"] = hc.closed_loop(kw, road, 0, make)
-                starts[f"mpc_{preview}"] = acts
-                out[f"mpc_{preview}_step_ms"] = round(
-                    float(np.median(mpcs[0].step_times[1:])) * 1e3, 2)
+                starts[f"mpc_{preview}"] = _mpc_row(out, f"mpc_{preview}", kw, road, preview)
             res = hc.ceiling(kw, road, 0, starts, solve_from=("mpc_full",))
             out["ceiling"] = res.episode_return
             out["ceiling_source"] = res.source
@@ -110,6 +105,55 @@ def run_plant(plant: str, record: Mapping[str, Any], episodes: Sequence[tuple] =
     return rows
 
 
+def _mpc_row(out: dict[str, Any], key: str, kw: Mapping[str, Any], road: Mapping[str, Any],
+             preview: str, road_model: Mapping[str, float] | None = None) -> np.ndarray:
+    """Run one MPC row closed loop: its return and median step time into ``out[key]`` and
+    ``out[key + "_step_ms"]``; returns its commands."""
+    from hps_gym.optimal import half_truck_ceiling as hc
+    from hps_gym.optimal.half_truck import HalfTruckMPC
+
+    mpcs: list[Any] = []
+
+    def make(e: Any) -> Any:
+        mpcs.append(HalfTruckMPC(e, preview=preview, **(road_model or {})))
+        return mpcs[-1]
+
+    acts, out[key] = hc.closed_loop(dict(kw), dict(road), 0, make)
+    out[f"{key}_step_ms"] = round(float(np.median(mpcs[0].step_times[1:])) * 1e3, 2)
+    return acts
+
+
+def add_road_models(record: Mapping[str, Any], command: str) -> dict[str, Any]:
+    """``record`` with the :data:`AR_ROWS` run on each of its episodes (the ceiling, which
+    IPOPT found from ``mpc_full``, is not solved again); ``command`` is kept in its
+    ``added`` list with its wall time and load."""
+    from hps_gym.optimal.road_prediction import AR_ROAD
+
+    episodes = {name: road for name, road, _ in EPISODES}
+    load = round(os.getloadavg()[0], 2)
+    t0 = time.perf_counter()
+    rows = []
+    for r in record["rows"]:
+        out = dict(r)
+        kw = _env_kwargs(r["plant"], r["load"], r["duration"])
+        for key, preview in AR_ROWS.items():
+            _mpc_row(out, key, kw, episodes[r["episode"]], preview, AR_ROAD)
+        rows.append(out)
+    added = [*record.get("added", []), {"command": command, "rows": list(AR_ROWS),
+             "wall_time_s": round(time.perf_counter() - t0, 1), "load_average_start": load}]
+    return {**record, "rows": rows, "added": added}
+
+
+def columns(rows: Sequence[Mapping[str, Any]]) -> tuple[str, ...]:
+    """:data:`CONTROLLERS` with the :data:`AR_ROWS` the rows have, each after its
+    held-flat row."""
+    out: list[str] = []
+    for key in CONTROLLERS:
+        out.append(key)
+        out += [k for k, p in AR_ROWS.items() if key == f"mpc_{p}" and all(k in r for r in rows)]
+    return tuple(out)
+
+
 def closed(row: Mapping[str, Any], key: str) -> float:
     """The share of the headroom beyond the best fixed pair that ``key`` closes."""
     span = row["ceiling"] - row["best_fixed"]
@@ -119,7 +163,8 @@ def closed(row: Mapping[str, Any], key: str) -> float:
 def render(record: Mapping[str, Any]) -> str:
     """The study's Markdown (from its record alone)."""
     rows = record["rows"]
-    head = ["plant", "episode", "load", *CONTROLLERS]
+    cols = columns(rows)
+    head = ["plant", "episode", "load", *cols]
     lines = [
         "# The half-truck's ceiling study",
         "",
@@ -133,31 +178,49 @@ def render(record: Mapping[str, Any]) -> str:
         "replayed on the exact env). `hps_gym.optimal.study.half_truck_ceiling`.",
         "",
         *([f"Note on this run: {record['note']}", ""] if record.get("note") else []),
+        *_added(record),
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
     ]
     for r in rows:
         lines.append("| " + " | ".join([r["plant"], r["episode"], r["load"],
-                                        *(f"{r[k]:.2f}" for k in CONTROLLERS)]) + " |")
+                                        *(f"{r[k]:.2f}" for k in cols)]) + " |")
     lines += ["", "**Headroom closed** beyond the best fixed pair, (R - R_fixed) / "
               "(R_ceiling - R_fixed), mean over the episodes with its range (n episodes):",
               "", "| plant | controller | mean | min | max | n |", "|---|---|---|---|---|---|"]
     for plant in sorted({r["plant"] for r in rows}, key=["paper", "field"].index):
         prow = [r for r in rows if r["plant"] == plant]
-        for key in CONTROLLERS[2:-1]:
+        for key in cols[2:-1]:
             v = np.array([closed(r, key) for r in prow])
             v = v[np.isfinite(v)]
             lines.append(f"| {plant} | {key} | {v.mean():+.2f} | {v.min():+.2f} | "
                          f"{v.max():+.2f} | {v.size} |")
+    mpcs = [k for k in cols if k.startswith("mpc_")]
     lines += ["", "IPOPT per episode (status, iterations, solve time) and the MPC's median "
               "step time:", "", "| plant | episode | load | status | iterations | solve [s] | "
-              "MPC step [ms] (none, wheelbase, full) |", "|---|---|---|---|---|---|---|"]
+              f"MPC step [ms] ({', '.join(k[4:] for k in mpcs)}) |",
+              "|---|---|---|---|---|---|---|"]
     for r in rows:
         ip = r["ipopt"]
-        ms = ", ".join(f"{r[f'mpc_{p}_step_ms']:.1f}" for p in ("none", "wheelbase", "full"))
+        ms = ", ".join(f"{r[f'{k}_step_ms']:.1f}" for k in mpcs)
         lines.append(f"| {r['plant']} | {r['episode']} | {r['load']} | {ip['status']} | "
                      f"{ip['iterations']} | {ip['solve_time_s']:.0f} | {ms} |")
     return "\n".join(lines) + "\n"
+
+
+def _added(record: Mapping[str, Any]) -> list[str]:
+    """The paragraph on the rows added to the record after its run."""
+    out = []
+    for a in record.get("added", []):
+        out += [f"Rows {', '.join(f'`{k}`' for k in a['rows'])} (the MPC predicting the road "
+                "its preview does not give by AR(2) from the road driven, "
+                "`hps_gym.optimal.road_prediction.AR_ROAD`; on these episodes from rest it "
+                f"has at most {min(r['duration'] for r in record['rows']):.1f}-"
+                f"{max(r['duration'] for r in record['rows']):.1f} s of road behind it) were "
+                f"added by `{a['command']}` ({a['wall_time_s']:.0f} s wall time, load average "
+                f"{a['load_average_start']} at its start); the ceiling was not solved again.",
+                ""]
+    return out
 
 
 def measure(records: Mapping[str, Mapping[str, Any]], plants: Sequence[str], jobs: int,
