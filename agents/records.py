@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from pathlib import Path
 
-__all__ = ["RECORD_FILES", "copy_records"]
+__all__ = ["RECORD_FILES", "copy_records", "git_commit"]
 
 RECORD_FILES: tuple[str, ...] = ("config.yml", "command.txt", "seed.txt", "versions.yml",
                                  "curves.csv", "summary.yml")
@@ -42,3 +42,40 @@ def copy_records(run_dir: str | Path, dest: str | Path,
         write_atomic(out / n, (src / n).read_bytes())
         written.append(out / n)
     return written
+
+
+def git_commit(path: str | Path) -> str | None:
+    """The commit checked out in the git work tree that holds ``path``, read from its
+    ``.git`` files (HEAD, the branch's ref or ``packed-refs``; a worktree's ``.git`` file
+    leads to its folder), or None outside a work tree.
+
+    It starts no ``git`` process: a training process runs torch's threads, and a child
+    forked from it can hang before it runs ``git``, with its parent waiting on it.
+    """
+    here = Path(path).resolve()
+    top = next((d for d in (here, *here.parents) if (d / ".git").exists()), None)
+    if top is None:
+        return None
+    git = top / ".git"
+    try:
+        if git.is_file():  # a worktree: "gitdir: <its folder>"
+            git = (top / git.read_text().split(":", 1)[1].strip()).resolve()
+        common = git
+        if (git / "commondir").is_file():
+            common = (git / (git / "commondir").read_text().strip()).resolve()
+        head = (git / "HEAD").read_text().strip()
+        if not head.startswith("ref:"):
+            return head or None
+        ref = head.split(":", 1)[1].strip()
+        for base in (git, common):
+            if (base / ref).is_file():
+                return (base / ref).read_text().strip() or None
+        packed = common / "packed-refs"
+        if packed.is_file():
+            for line in packed.read_text().splitlines():
+                parts = line.split()
+                if len(parts) == 2 and parts[1] == ref:
+                    return parts[0]
+    except (OSError, IndexError):
+        return None
+    return None
