@@ -197,9 +197,15 @@ def test_environment_doc_quotes_the_committed_findings():
     from hps_gym.analysis.half_truck import mpc
     from hps_gym.analysis.half_truck.job import mpc_stage
 
-    rows, _ = mpc_stage(COMMITTED)
+    rows, meta = mpc_stage(COMMITTED)
+    assert f"{meta['wall_time'] / 60:.0f} min on 2 cores for the five MPC rows" in doc
     for plant in ("paper", "field"):
         assert mpc.headline(rows, plant) in doc, plant
+        for metric in ("objective", "rear_objective"):  # "more than twice as large"
+            with_ar = mpc.comparison(rows, plant, "all", "mpc_wheelbase_ar2", "mpc_none_ar2",
+                                     metric)[0]
+            held = mpc.comparison(rows, plant, "all", "mpc_wheelbase", "mpc_none", metric)[0]
+            assert held > 2 * with_ar > 0, (plant, metric)
 
 
 def test_cli_rejects_an_unknown_model_naming_the_valid_ones():

@@ -1,7 +1,8 @@
 """The half-truck's two-valve MPC rows: ``hps-gym evaluate --model half_truck --mpc``.
 
 The fast MPC (:class:`hps_gym.optimal.half_truck.HalfTruckMPC`, 20 steps, full state) with
-each road preview of :data:`hps_gym.optimal.half_truck.PREVIEWS` runs on the evaluation
+each road preview of :data:`hps_gym.optimal.half_truck.PREVIEWS`, the road beyond the
+preview held flat or predicted by AR(2) (:data:`VARIANTS`), runs on the evaluation
 families' episodes of the first ``seeds`` road seeds, beside passive, the plant's best law
 and its wheelbase-preview law with the gains of the committed tuning record
 (``run.json``), so every row is paired on the same episodes. At 10-20 ms per control step
@@ -35,8 +36,9 @@ from hps_gym.analysis.report import csv_text
 from hps_gym.analysis.rollout import Policy
 from hps_gym.analysis.statistics import objective_pair, stratified, t_interval
 from hps_gym.files import write_atomic
+from hps_gym.optimal.road_prediction import AR_ROAD
 
-__all__ = ["EPISODES", "HORIZON", "RUN", "VARIANTS", "comparison", "mpc_policies",
+__all__ = ["EPISODES", "HORIZON", "PAIRS", "RUN", "VARIANTS", "comparison", "mpc_policies",
            "read_episodes", "run_plant", "write"]
 
 EPISODES = "mpc_episodes.csv"
@@ -45,12 +47,29 @@ RUN = "mpc_run.json"
 """The MPC stage's command, times and per-step latency."""
 HORIZON = 20
 """Control steps of the MPC's horizon (the quarter car's fast MPC's)."""
-VARIANTS: tuple[tuple[str, str, str], ...] = (
-    ("mpc_full", "full", "MPC, full preview (full state)"),
-    ("mpc_wheelbase", "wheelbase", "MPC, wheelbase preview (full state)"),
-    ("mpc_none", "none", "MPC, no preview (full state)"),
+VARIANTS: tuple[tuple[str, str, Mapping[str, float], str], ...] = (
+    ("mpc_full", "full", {}, "MPC, full preview (full state)"),
+    ("mpc_wheelbase_ar2", "wheelbase", AR_ROAD,
+     "MPC, wheelbase preview, AR(2) road beyond it (full state)"),
+    ("mpc_none_ar2", "none", AR_ROAD, "MPC, no preview, AR(2) road (full state)"),
+    ("mpc_wheelbase", "wheelbase", {}, "MPC, wheelbase preview, road held flat beyond it "
+     "(full state)"),
+    ("mpc_none", "none", {}, "MPC, no preview, road held flat (full state)"),
 )
-"""(row key, preview, label) of the MPC rows."""
+"""(row key, preview, road model, label) of the MPC rows. The road model is the keywords
+of :class:`hps_gym.optimal.half_truck.HalfTruckMPCBatch` that predict what the preview
+does not give: empty holds it flat, :data:`hps_gym.optimal.road_prediction.AR_ROAD` is
+the AR(2) prediction from the road driven that the quarter car's road-model study picked
+(docs/agents/distill/road_model.json)."""
+PAIRS: tuple[tuple[str, str, str], ...] = (
+    ("mpc_wheelbase_ar2", "mpc_none_ar2", "the wheelbase preview"),
+    ("mpc_wheelbase", "mpc_none", "the wheelbase preview, road held flat"),
+    ("mpc_none_ar2", "mpc_none", "the AR(2) road prediction without preview"),
+    ("mpc_full", "mpc_wheelbase_ar2", "a look-ahead sensor beyond the wheelbase preview"),
+)
+"""(a, b, what) of the section's paired comparisons of the MPC rows; the first is what
+the wheelbase preview buys the MPC with the best road model without preview, the
+headline's comparison."""
 COLUMNS = ("controller", "plant", "family", "road", "load", "seed", "return",
            *(f"return_{t}" for t in TERMS), "aw_rms", "aw_rms_rear", "dlc_rear",
            "travel_peak_rear", "pitch_acc_rms")
@@ -60,13 +79,13 @@ COLUMNS = ("controller", "plant", "family", "road", "load", "seed", "return",
 class _MPCPolicy:
     """``make(config)`` of an MPC row: a fresh batch controller, its latency kept."""
 
-    def __init__(self, preview: str, sink: list[float]) -> None:
-        self.preview, self.sink = preview, sink
+    def __init__(self, preview: str, road: Mapping[str, float], sink: list[Any]) -> None:
+        self.preview, self.road, self.sink = preview, dict(road), sink
 
     def __call__(self, config: Any) -> Any:
         from hps_gym.optimal.half_truck import HalfTruckMPCBatch
 
-        batch = HalfTruckMPCBatch(preview=self.preview, horizon=HORIZON)
+        batch = HalfTruckMPCBatch(preview=self.preview, horizon=HORIZON, **self.road)
         self.sink.append(batch)
         return batch
 
@@ -78,9 +97,9 @@ def mpc_policies(record: Mapping[str, Any], latency: dict[str, list[Any]]) -> li
     base = [p for p in pol.policies(record)
             if p.key in ("passive", record["best_law"], pol.preview_key(record["best_law"]))]
     out = list(base)
-    for key, preview, label in VARIANTS:
+    for key, preview, road, label in VARIANTS:
         latency[key] = []
-        out.append(Policy(key, label, _MPCPolicy(preview, latency[key]),
+        out.append(Policy(key, label, _MPCPolicy(preview, road, latency[key]),
                           knows="the exact state; the road as its preview says",
                           kind="mpc"))
     return out
@@ -219,8 +238,12 @@ def section(rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any]) -> list[
            f"{meta['horizon']} steps, 3 Gauss-Newton QPs per step, the exact state of the "
            "truck) with the road both tires will feel (`full`), only what the front axle "
            "has already driven over (`wheelbase`: the rear tire's road a wheelbase ahead of "
-           "it, the rest held flat), or neither (`none`), beside passive, the plant's best "
-           "law and its wheelbase-preview law, on the evaluation families' episodes of "
+           "it) or neither (`none`). What the preview does not give is held flat (`mpc_none`"
+           ", `mpc_wheelbase`) or predicted from the road driven by the AR(2) model of "
+           "`hps_gym.optimal.road_prediction.AR_ROAD` (`_ar2`: the front tire's road from "
+           "its own history, the rear beyond the wheelbase from the front's). They run "
+           "beside passive, the plant's best law and its wheelbase-preview law, on the "
+           "evaluation families' episodes of "
            f"{meta['seeds']} road seed{'s' if meta['seeds'] > 1 else ''} per road. With one "
            "seed the intervals are 95 % Student-t over the episodes (roads x payloads), "
            "paired per episode, `all` stratified over the families; n is episodes, not the "
@@ -228,7 +251,7 @@ def section(rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any]) -> list[
     for plant in [p for p in ("paper", "field") if any(r["plant"] == p for r in rows)]:
         prow = [r for r in rows if r["plant"] == plant]
         best = meta["best_law"][plant]
-        keys = [best, pol.preview_key(best), *(k for k, _, _ in VARIANTS)]
+        keys = [best, pol.preview_key(best), *(v[0] for v in VARIANTS)]
         labels = {r["controller"]: r["controller"] for r in prow}
         out += [f"### {plant} plant", "", "Objective [% of passive, higher is better]:", "",
                 "| controller | " + " | ".join(fams) + " | all |",
@@ -244,17 +267,17 @@ def section(rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any]) -> list[
                     f"`{k}` p50 {v['p50_ms']:.1f} ms, p99 {v['p99_ms']:.1f} ms, max "
                     f"{v['max_ms']:.1f} ms over {v['steps']} steps ({v['failed_steps']} "
                     "failed QP steps)" for k, v in lat.items()) + ".", ""]
-        for a, b, what in (("mpc_wheelbase", "mpc_none", "the wheelbase preview"),
-                           ("mpc_full", "mpc_wheelbase", "a look-ahead sensor beyond it"),
-                           ("mpc_full", best, "the full-preview MPC over the best law")):
+        for a, b, what in (*PAIRS, ("mpc_full", best, "the full-preview MPC over the best law"),
+                           ("mpc_none_ar2", best, "the MPC without preview over the best law")):
             out.append(f"- **{what}** (`{a}` against `{b}`), on all families: " + "; ".join(
                 f"{_NAMES[m]} {_fmt(comparison(prow, plant, 'all', a, b, m), u, bt)}"
                 for m, u, bt in SECTION_METRICS) + ".")
-        out += ["", "Per family, the wheelbase preview's effect on the MPC (`mpc_wheelbase` "
-                "against `mpc_none`):", ""]
+        a, b, _ = PAIRS[0]
+        out += ["", f"Per family, the wheelbase preview's effect on the MPC (`{a}` against "
+                f"`{b}`):", ""]
         for f in fams:
             out.append(f"- {f}: " + "; ".join(
-                f"{_NAMES[m]} {_fmt(comparison(prow, plant, f, 'mpc_wheelbase', 'mpc_none', m), u, bt)}"  # noqa: E501
+                f"{_NAMES[m]} {_fmt(comparison(prow, plant, f, a, b, m), u, bt)}"
                 for m, u, bt in SECTION_METRICS) + ".")
         out.append("")
     return out
@@ -269,8 +292,11 @@ def _cell(e: tuple[float, float, float, int]) -> str:
 
 def headline(rows: Sequence[Mapping[str, Any]], plant: str) -> str:
     """One line of what the wheelbase preview buys the MPC on ``plant`` (all families)."""
-    parts = [f"{_NAMES[m]} {_fmt(comparison(rows, plant, 'all', 'mpc_wheelbase', 'mpc_none', m), u, b)}"  # noqa: E501
-             for m, u, b in SECTION_METRICS if m in ("aw_rms_rear", "dlc_rear", "objective")]
+    a, b, _ = PAIRS[0]
+    parts = [f"{_NAMES[m]} {_fmt(comparison(rows, plant, 'all', a, b, m), u, bt)}"
+             for m, u, bt in SECTION_METRICS
+             if m in ("objective", "rear_objective", "aw_rms_rear", "dlc_rear")]
     return (f"- **{plant} plant**, the two-valve MPC with wheelbase preview against the same "
-            f"MPC without it (evaluation families, one road seed, paired per episode): "
+            f"MPC without it, both predicting the rest of the road by AR(2) (`{a}` against "
+            f"`{b}`; evaluation families, one road seed, paired per episode): "
             + "; ".join(parts) + ".")

@@ -90,7 +90,8 @@ def _controllers(run: Mapping[str, Any]) -> list[str]:
 def _absent(run: Mapping[str, Any], mpc: bool = False) -> list[str]:
     """The paragraph naming what the report has no rows for."""
     out = ["**The MPC and the ceiling**: the two-valve MPC with and without wheelbase "
-           "preview is evaluated by its own stage (`--mpc`, at 15-25 ms a control step), on "
+           "preview is evaluated by its own stage (`--mpc`, at tens of milliseconds a control "
+           "step), on "
            "one road seed of the evaluation families, in the section \"Two-valve MPC\" "
            "below" + ("" if mpc else " (not run for this report)") + ". The offline "
            "ceiling is not computed on these 13-23 s episodes (an episode-long IPOPT "
