@@ -189,3 +189,60 @@ def test_pairs_takes_exactly_one_of_a_student_and_the_teacher(tmp_path):
         main(["--records", str(tmp_path)])
     with pytest.raises(SystemExit):
         main(["--agent", "x", "--teacher", "--records", str(tmp_path)])
+
+
+def _fake_labels(folder, cfg, extra=0):
+    from agents.distill.run import round_tasks
+
+    for r in range(cfg.rounds):
+        n = len(round_tasks(cfg, r, None)) + extra
+        length = np.arange(1, n + 1)
+        (folder / "labels").mkdir(parents=True, exist_ok=True)
+        np.savez(folder / "labels" / f"round_{r}.npz", obs=np.zeros((length.sum(), 3)),
+                 label=np.full(length.sum(), float(r)), length=length)
+
+
+def test_refit_reads_the_plant_of_every_label_from_the_round_tasks(tmp_path):
+    from agents.distill.refit import episode_plants
+    from agents.distill.run import round_tasks
+
+    cfg = _recipe(plants=["paper", "field"])
+    _fake_labels(tmp_path, cfg)
+    x, y, e, plant = episode_plants(cfg, tmp_path)
+    tasks = [t for r in range(cfg.rounds) for t in round_tasks(cfg, r, None)]
+    n = len(tasks) // cfg.rounds
+    want = np.concatenate([np.repeat([t.plant for t in tasks[r * n:(r + 1) * n]],
+                                     np.arange(1, n + 1)) for r in range(cfg.rounds)])
+    np.testing.assert_array_equal(plant, want)
+    assert {"paper", "field"} == set(plant)
+    assert len(np.unique(e)) == len(tasks) and np.all(np.diff(e) >= 0)
+    np.testing.assert_array_equal(np.unique(y), np.arange(cfg.rounds))
+    _fake_labels(tmp_path, cfg, extra=1)
+    with pytest.raises(ValueError, match="round_0.npz"):
+        episode_plants(cfg, tmp_path)
+
+
+def test_refit_picks_per_scope_with_the_run_pick_a_candidate():
+    from agents.distill.refit import pick
+
+    rows = [{"scope": "both", "fit": "dagger-round-1", "val_objective": "44.0"},
+            {"scope": "both", "fit": "a", "val_objective": "43.0"},
+            {"scope": "paper", "fit": "dagger-round-1", "val_objective": "45.5"},
+            {"scope": "paper", "fit": "b", "val_objective": "47.0"}]
+    assert pick(rows, "both")["fit"] == "dagger-round-1"
+    assert pick(rows, "paper")["fit"] == "b"
+
+
+def test_pairs_rejects_a_plant_the_recipe_has_not(tmp_path, capsys):
+    import json
+
+    import yaml
+
+    from agents.distill.pairs import main
+
+    (tmp_path / "laws.json").write_text(json.dumps({"best_law": {"paper": "mixed_sh_add"}}))
+    (tmp_path / "config.yml").write_text(yaml.safe_dump({"plants": ["paper"],
+                                                        "validation_seeds": 1}))
+    with pytest.raises(SystemExit):
+        main(["--agent", "x", "--plants", "feild", "--records", str(tmp_path)])
+    assert "'feild'" in capsys.readouterr().err

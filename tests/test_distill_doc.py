@@ -118,3 +118,27 @@ def test_the_agents_v3_page_states_what_the_sensors_ar_pairs_show():
     page = (ROOT / "docs" / "agents-v3.md").read_text()
     assert "it beats the paper plant's law on validation" in page
     assert "indistinguishable from the law on both\n  plants" in page
+
+
+def test_the_agents_v3_page_states_what_the_refit_study_shows():
+    """docs/agents-v3.md: the refits beat the DAgger pick only as the paper specialist,
+    whose all-family interval reaches below zero and whose bump interval lies below it."""
+    import csv
+
+    from agents.distill.refit import pick
+
+    records = ROOT / "docs" / "agents" / "distill" / "mpc-sensors-ar"
+    with open(records / "refit.csv") as f:
+        rows = list(csv.DictReader(f))
+    picks = {s: pick(rows, s)["fit"] for s in ("both", "paper", "field")}
+    assert picks["both"].startswith("dagger") and picks["field"].startswith("dagger")
+    assert not picks["paper"].startswith("dagger")
+    fits = [r for r in rows if not r["fit"].startswith("dagger") and r["scope"] == "both"]
+    assert min(float(r["train_mse"]) for r in fits[1:]) < float(fits[0]["train_mse"])
+    assert min(float(r["heldout_mse"]) for r in fits[1:]) >= float(fits[0]["heldout_mse"])
+    with open(records / "refit_pairs_paper.csv") as f:
+        pairs = {r["family"]: r for r in csv.DictReader(f)}
+    assert float(pairs["all"]["difference_lo"]) < 0 < float(pairs["all"]["difference"])
+    assert float(pairs["bump"]["difference_hi"]) < 0
+    page = (ROOT / "docs" / "agents-v3.md").read_text()
+    assert "beats the DAgger pick only as a\n  paper-plant specialist" in page

@@ -171,10 +171,18 @@ def main(argv: Sequence[str] | None = None) -> int:
                     help="processes for the teacher's episodes (--teacher)")
     ap.add_argument("--records", type=Path, required=True,
                     help="the run's records (config.yml, laws.json); pairs.csv goes here")
+    ap.add_argument("--plants", help="comma-separated plants to score (default: the "
+                                     "recipe's; a specialist: its plant)")
+    ap.add_argument("--name", help=f"the file written in --records (default {PAIRS}, or "
+                                   f"{TEACHER_PAIRS} with --teacher)")
     args = ap.parse_args(argv)
     laws = json.loads((args.records / "laws.json").read_text())["best_law"]
     cfg = yaml.safe_load((args.records / "config.yml").read_text())
-    laws = {p: laws[p] for p in cfg["plants"]}
+    plants = [p.strip() for p in args.plants.split(",")] if args.plants else cfg["plants"]
+    bad = [p for p in plants if p not in cfg["plants"]]
+    if bad:
+        ap.error(f"--plants: {bad[0]!r} is not a plant of the recipe {cfg['plants']}")
+    laws = {p: laws[p] for p in plants}
     seeds = int(cfg["validation_seeds"])
     rows = paired_rows(teacher_objectives(cfg["teacher"], laws, seeds, args.workers) if args.teacher
                        else episode_objectives(args.agent, laws, seeds))
@@ -184,7 +192,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     writer.writerows(rows)
     from hps_gym.files import write_atomic
 
-    write_atomic(args.records / (TEACHER_PAIRS if args.teacher else PAIRS), buf.getvalue())
+    name = args.name or (TEACHER_PAIRS if args.teacher else PAIRS)
+    write_atomic(args.records / name, buf.getvalue())
     print(buf.getvalue(), end="")
     return 0
 

@@ -279,6 +279,8 @@ def _ceiling(name: str, path: Path) -> list[str]:
 
 
 def _run_section(name: str, records: Path, recipe: str) -> list[str]:
+    from .refit import render as refit_table
+
     cfg = yaml.safe_load((records / "config.yml").read_text())
     summary = yaml.safe_load((records / "summary.yml").read_text())
     curves = _rows(records / "curves.csv")
@@ -292,7 +294,7 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
              f"Picked: round {summary['best_round']}. Labelled steps: "
              f"{int(summary['labels']):,}; wall time of the run: "
              f"{float(summary['wall_time_s']) / 60:.1f} min.", "", *_bar(records, summary["best"]),
-             *_pairs(name, records)]
+             *_pairs(name, records), *refit_table(records)]
     if step:
         lines += [f"Step of the exported policy when it was shipped (`predict` on one "
                   f"observation, numpy, {step['n']:,} steps of the labels): p50 "
