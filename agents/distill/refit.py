@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import csv
 import io
+import os
 import shutil
 import sys
 from collections.abc import Mapping, Sequence
@@ -82,8 +83,6 @@ def _scope_plants(cfg: Any, scope: str) -> tuple[str, ...]:
 
 def _fit_one(cfg: Any, data: tuple[np.ndarray, ...], scope: str, name: str,
              net_arch: tuple[int, ...], epochs: int, folder: Path) -> dict[str, Any]:
-    import os
-
     from .fit import fit_student
     from .run import _export, trained_on, validate
 
@@ -107,7 +106,7 @@ def _fit_one(cfg: Any, data: tuple[np.ndarray, ...], scope: str, name: str,
 
 
 def _dagger_row(run: Path, scope: str) -> dict[str, Any]:
-    """The run's own pick as a candidate of ``scope`` (its scores from ``curves.csv``)."""
+    """The run's own pick as a candidate of ``scope`` (its round's row in ``summary.yml``)."""
     best = yaml.safe_load((run / "summary.yml").read_text())["best"]
     score = (best["val_objective"] if scope == "both" else best[f"val_objective_{scope}"])
     return {"scope": scope, "fit": f"dagger-round-{best['round']}", "net_arch": "",
