@@ -33,8 +33,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-__all__ = ["CSV", "GRID", "SCOPES", "episode_plants", "main", "pairs_file", "pick", "refit",
-           "render"]
+__all__ = ["CSV", "GRID", "SCOPES", "episode_plants", "main", "pairs_file", "pick", "read",
+           "refit"]
 
 CSV = "refit.csv"
 """The study's record in a run's records folder."""
@@ -130,53 +130,8 @@ def pairs_file(scope: str) -> str:
     return f"refit_pairs_{scope}.csv"
 
 
-def render(records: Path) -> list[str]:
-    """The study's Markdown (from ``records/refit.csv`` and the picks' pairs files), or
-    nothing when the run has no refit record."""
-    from .report import ROOT, _pair_lines
-
-    rows = _read(records / CSV)
-    if not rows:
-        return []
-    out = ["Refits of the run's labels (`python -m agents.distill.refit --run <run folder> "
-           f"--records {records.relative_to(ROOT)}`, "
-           "`refit.csv`): fresh students fitted on every round's labels at once, per scope "
-           "the generalist (`both`: both plants' labels, scored on both) and a specialist "
-           "per plant (its labels only, scored on it); the run's own pick a candidate. "
-           "Rule, fixed before the study: per scope, the highest validation objective "
-           "(in bold). Updates/s at the load shown (1-minute load average at the fit's end, "
-           "2 cores); the run's pick's mse are on its own round's labels and split:", "",
-           "| scope | fit | labels | updates | updates/s | load | train / held-out mse | "
-           "validation paper | field | scope's score |", "|" + "---|" * 10]
-    for scope in dict.fromkeys(r["scope"] for r in rows):
-        best = pick(rows, scope)
-        for r in (r for r in rows if r["scope"] == scope):
-            b = "**" if r is best else ""
-            fit = (f"{r['net_arch']}, {r['epochs']} epochs" if r["net_arch"] else
-                   f"the run's pick (round {r['fit'].rsplit('-', 1)[-1]}, both plants)")
-            cells = [f"{float(r[k]):+.2f}" if r[k] not in ("", "nan") else "n/a"
-                     for k in ("val_objective_paper", "val_objective_field")]
-            if scope != "both":
-                cells = [c if k == scope else "" for c, k in zip(cells, ("paper", "field"))]
-            out.append(f"| {scope} | {fit} | {int(r['labels']):,} | {int(r['updates']):,} | "
-                       f"{float(r['updates_per_s']):.0f} | {r['load_1min']} | "
-                       f"{float(r['train_mse']):.4f} / {float(r['heldout_mse']):.4f} | "
-                       + " | ".join(cells) + f" | {b}{float(r['val_objective']):+.2f}{b} |")
-    for scope in dict.fromkeys(r["scope"] for r in rows):
-        path = records / pairs_file(scope)
-        if path.is_file():
-            out += ["", f"The `{scope}` pick against each plant's validation-best law, paired "
-                    f"per validation episode (`{path.name}`: `python -m agents.distill.pairs "
-                    f"--agent <run folder>/refit/best-{scope} "
-                    f"{'' if scope == 'both' else f'--plants {scope} '}--name {path.name} "
-                    "--records "
-                    f"{records.relative_to(ROOT)}`):", "",
-                    "| plant | family | best law | law | pick | difference [95 % CI] | n |",
-                    "|---|---|---|---|---|---|---|", *_pair_lines(path)]
-    return [*out, ""]
-
-
-def _read(path: Path) -> list[dict[str, Any]]:
+def read(path: Path) -> list[dict[str, Any]]:
+    """The rows of a ``refit.csv`` (none when it does not exist)."""
     return list(csv.DictReader(io.StringIO(path.read_text()))) if path.is_file() else []
 
 
@@ -205,7 +160,7 @@ def refit(run: Path, records: Path, scopes: Sequence[str] = SCOPES,
     from .config import recipe_from_mapping
 
     cfg = recipe_from_mapping(yaml.safe_load((run / "config.yml").read_text()))
-    rows = _read(records / CSV)
+    rows = read(records / CSV)
     done = {(r["scope"], r["fit"]) for r in rows}
     data = None
     for scope in scopes:

@@ -279,8 +279,6 @@ def _ceiling(name: str, path: Path) -> list[str]:
 
 
 def _run_section(name: str, records: Path, recipe: str) -> list[str]:
-    from .refit import render as refit_table
-
     cfg = yaml.safe_load((records / "config.yml").read_text())
     summary = yaml.safe_load((records / "summary.yml").read_text())
     curves = _rows(records / "curves.csv")
@@ -294,13 +292,59 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
              f"Picked: round {summary['best_round']}. Labelled steps: "
              f"{int(summary['labels']):,}; wall time of the run: "
              f"{float(summary['wall_time_s']) / 60:.1f} min.", "", *_bar(records, summary["best"]),
-             *_pairs(name, records), *refit_table(records)]
+             *_pairs(name, records), *_refit(records)]
     if step:
         lines += [f"Step of the exported policy when it was shipped (`predict` on one "
                   f"observation, numpy, {step['n']:,} steps of the labels): p50 "
                   f"{step['p50']:.1f} us, p99 {step['p99']:.1f} us, max {step['max']:.1f} us.",
                   ""]
     return lines
+
+
+def _refit(records: Path) -> list[str]:
+    """The study's Markdown (from ``records/refit.csv`` and the picks' pairs files), or
+    nothing when the run has no refit record."""
+    from .refit import CSV, pairs_file, pick, read
+
+    rows = read(records / CSV)
+    if not rows:
+        return []
+    out = ["Refits of the run's labels (`python -m agents.distill.refit --run <run folder> "
+           f"--records {records.relative_to(ROOT)}`, "
+           "`refit.csv`): fresh students fitted on every round's labels at once, per scope "
+           "the generalist (`both`: both plants' labels, scored on both) and a specialist "
+           "per plant (its labels only, scored on it); the run's own pick a candidate. "
+           "Rule, fixed before the study: per scope, the highest validation objective "
+           "(in bold). Updates/s at the load shown (1-minute load average at the fit's end, "
+           "2 cores); the run's pick's mse are on its own round's labels and split:", "",
+           "| scope | fit | labels | updates | updates/s | load | train / held-out mse | "
+           "validation paper | field | scope's score |", "|" + "---|" * 10]
+    for scope in dict.fromkeys(r["scope"] for r in rows):
+        best = pick(rows, scope)
+        for r in (r for r in rows if r["scope"] == scope):
+            b = "**" if r is best else ""
+            fit = (f"{r['net_arch']}, {r['epochs']} epochs" if r["net_arch"] else
+                   f"the run's pick (round {r['fit'].rsplit('-', 1)[-1]}, both plants)")
+            cells = [f"{float(r[k]):+.2f}" if r[k] not in ("", "nan") else "n/a"
+                     for k in ("val_objective_paper", "val_objective_field")]
+            if scope != "both":
+                cells = [c if k == scope else "" for c, k in zip(cells, ("paper", "field"))]
+            out.append(f"| {scope} | {fit} | {int(r['labels']):,} | {int(r['updates']):,} | "
+                       f"{float(r['updates_per_s']):.0f} | {r['load_1min']} | "
+                       f"{float(r['train_mse']):.4f} / {float(r['heldout_mse']):.4f} | "
+                       + " | ".join(cells) + f" | {b}{float(r['val_objective']):+.2f}{b} |")
+    for scope in dict.fromkeys(r["scope"] for r in rows):
+        path = records / pairs_file(scope)
+        if path.is_file():
+            out += ["", f"The `{scope}` pick against each plant's validation-best law, paired "
+                    f"per validation episode (`{path.name}`: `python -m agents.distill.pairs "
+                    f"--agent <run folder>/refit/best-{scope} "
+                    f"{'' if scope == 'both' else f'--plants {scope} '}--name {path.name} "
+                    "--records "
+                    f"{records.relative_to(ROOT)}`):", "",
+                    "| plant | family | best law | law | pick | difference [95 % CI] | n |",
+                    "|---|---|---|---|---|---|---|", *_pair_lines(path)]
+    return [*out, ""]
 
 
 def _road_phrase(records: Path) -> str:
