@@ -8,7 +8,7 @@ and a specialist per plant (that plant's labels only, scored on that plant, as t
 plant's tuned law is tuned on it alone). Every fit is scored on the benchmark's
 validation split as the run scores its rounds. The selection rule, fixed before the
 study ran: per scope, the highest mean validation objective over the scope's plants, the
-run's own pick (``best`` of its ``curves.csv``) a candidate beside the refits.
+run's own pick (``best`` of its ``summary.yml``) a candidate beside the refits.
 
     python -m agents.distill.refit --run /work/runs/distill-sensors-ar \\
         --records docs/agents/distill/mpc-sensors-ar      # writes <records>/refit.csv
@@ -82,7 +82,10 @@ def _scope_plants(cfg: Any, scope: str) -> tuple[str, ...]:
 
 
 def _fit_one(cfg: Any, data: tuple[np.ndarray, ...], scope: str, name: str,
-             net_arch: tuple[int, ...], epochs: int, folder: Path) -> dict[str, Any]:
+             net_arch: tuple[int, ...], epochs: int, folder: Path,
+             passive: dict[str, Any]) -> dict[str, Any]:
+    """Fit, export and validate one student; ``passive`` caches the passive strut's
+    validation metrics per scope."""
     from .fit import fit_student
     from .run import _export, trained_on, validate
 
@@ -95,7 +98,7 @@ def _fit_one(cfg: Any, data: tuple[np.ndarray, ...], scope: str, name: str,
             "fit": name, "teacher": dict(cfg.to_dict()["teacher"]),
             "labels": int(keep.sum()), "trained_on": trained_on(scoped)}
     _export(student, folder, scoped, meta)
-    scores, _ = validate(folder, scoped)
+    scores, passive[scope] = validate(folder, scoped, passive.get(scope))
     return {"scope": scope, "fit": name, "net_arch": "x".join(map(str, net_arch)),
             "epochs": epochs, "labels": int(keep.sum()),
             "train_mse": round(rec["train_mse"], 6), "heldout_mse": round(rec["heldout_mse"], 6),
@@ -144,13 +147,10 @@ def _order(row: Mapping[str, Any]) -> tuple[int, int]:
 
 
 def _write(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
+    from hps_gym.analysis.report import csv_text
     from hps_gym.files import write_atomic
 
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=list(COLUMNS), lineterminator="\n")
-    w.writeheader()
-    w.writerows(sorted(rows, key=_order))
-    write_atomic(path, buf.getvalue())
+    write_atomic(path, csv_text(sorted(rows, key=_order), COLUMNS))
 
 
 def refit(run: Path, records: Path, scopes: Sequence[str] = SCOPES,
@@ -163,8 +163,9 @@ def refit(run: Path, records: Path, scopes: Sequence[str] = SCOPES,
     rows = read(records / CSV)
     done = {(r["scope"], r["fit"]) for r in rows}
     data = None
+    passive: dict[str, Any] = {}
     for scope in scopes:
-        if (scope, "dagger") not in {(r["scope"], r["fit"][:6]) for r in rows}:
+        if not any(r["scope"] == scope and r["fit"].startswith("dagger") for r in rows):
             rows.append(_dagger_row(run, scope))
         for name, net_arch, epochs in grid:
             if (scope, name) in done:
@@ -172,7 +173,7 @@ def refit(run: Path, records: Path, scopes: Sequence[str] = SCOPES,
             data = data if data is not None else episode_plants(cfg, run)
             print(f"refit: {scope} {name}", file=sys.stderr, flush=True)
             rows.append(_fit_one(cfg, data, scope, name, net_arch, epochs,
-                                 run / "refit" / f"{scope}-{name}"))
+                                 run / "refit" / f"{scope}-{name}", passive))
             _write(records / CSV, rows)
         best = pick(rows, scope)
         if not str(best["fit"]).startswith("dagger"):
