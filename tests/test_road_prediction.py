@@ -162,6 +162,24 @@ def test_the_road_model_study_picks_the_best_mean_and_renders_it():
     lines = render({**result, "rows": rows})
     assert lines[2] == "| best law | +11.00 | +11.00 | +11.00 | +11.00 | +11.00 |"
     assert lines[5] == "| **ar2 50 0.01** | +13.50 | +13.50 | +13.50 | +13.50 | +13.50 |"
+    assert render({**result, "rows": rows}, what="teacher")[0].startswith("| teacher | ")
+
+
+def test_the_horizon_study_varies_only_the_picked_road_model_s_horizon():
+    from agents.distill.road_model import HORIZONS, MODELS, STUDIES
+
+    assert STUDIES == {"road": MODELS, "horizon": HORIZONS}
+    assert [v["horizon"] for v in HORIZONS.values()] == [20, 40, 80]
+    for v in HORIZONS.values():
+        assert {k: x for k, x in v.items() if k != "horizon"} == MODELS["ar2 100 0.001"]
+
+
+def test_the_road_model_study_names_an_unknown_plant(capsys):
+    from agents.distill.road_model import main
+
+    with pytest.raises(SystemExit):
+        main(["--plants", "field,moon", "--out", "unused.json"])
+    assert "moon" in capsys.readouterr().err
 
 
 def test_the_shipped_ar_road_model_is_the_study_s_pick_and_the_recipe_s_teacher():

@@ -12,7 +12,13 @@ and scores every episode against the passive strut and the plant's validation-be
 on the same episode. The rule, fixed before the study: the road model with the highest
 mean objective over both plants' episodes.
 
+``--study horizon`` runs the same episodes with the picked road model over the horizons of
+:data:`HORIZONS` instead (``--plants`` narrows either study to some plants); its rule is
+the same, the highest mean over the episodes run.
+
     python -m agents.distill.road_model --out docs/agents/distill/road_model.json
+    python -m agents.distill.road_model --study horizon --plants field \
+        --out docs/agents/distill/teacher_horizon_field.json
 """
 
 from __future__ import annotations
@@ -30,7 +36,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["LAWS", "MODELS", "main", "pick", "render", "scenarios", "sweep"]
+__all__ = ["HORIZONS", "LAWS", "MODELS", "STUDIES", "main", "pick", "render", "scenarios",
+           "sweep"]
 
 MODELS: dict[str, dict[str, float]] = {
     "hold": {"road_tau": 0.0},
@@ -45,6 +52,13 @@ LAWS = {"paper": "mixed_sh_add", "field": "hybrid"}
 """Each plant's validation-best law (``docs/agents/distill/*/laws.json``)."""
 TEACHER = {"horizon": 20, "preview": False, "solver": "sqp", "iterations": 3}
 """The no-preview teacher of ``configs/distill/mpc_sensors.yml`` (its road model aside)."""
+HORIZONS: dict[str, dict[str, float]] = {
+    f"ar2 h{h}": {**MODELS["ar2 100 0.001"], "horizon": h} for h in (20, 40, 80)}
+"""The horizon study: the picked road model (AR(2) over 100 steps, ridge 0.001) with a
+horizon of 20, 40 and 80 control steps (0.2, 0.4 and 0.8 s)."""
+STUDIES = {"road": MODELS, "horizon": HORIZONS}
+"""The studies ``--study`` runs: teacher variants by name (``MPC`` keywords over
+:data:`TEACHER`)."""
 
 
 def scenarios(seed: int = 20240, duration: float = 5.0) -> list[Any]:
@@ -56,10 +70,11 @@ def scenarios(seed: int = 20240, duration: float = 5.0) -> list[Any]:
             + suite.stratified_sine_scenarios(4, seed=seed, duration=duration))
 
 
-def _teacher_returns(plant: str, model: str, seed: int, duration: float) -> list[float]:
+def _teacher_returns(plant: str, variant: Mapping[str, float], seed: int, duration: float
+                     ) -> list[float]:
     from .pairs import teacher_return
 
-    teacher = {**TEACHER, **MODELS[model]}
+    teacher = {**TEACHER, **variant}
     return [teacher_return(teacher, plant, s) for s in scenarios(seed, duration)]
 
 
@@ -74,16 +89,19 @@ def _reference_returns(plant: str, seed: int, duration: float) -> dict[str, list
     return {k: [ret[(k, s.case, s.seed)] for s in scen] for k in ("passive", LAWS[plant])}
 
 
-def sweep(models: Sequence[str] = tuple(MODELS), plants: Sequence[str] = ("paper", "field"),
-          seed: int = 20240, duration: float = 5.0, workers: int = 2) -> list[dict[str, Any]]:
+def sweep(models: Mapping[str, Mapping[str, float]] = MODELS,
+          plants: Sequence[str] = ("paper", "field"), seed: int = 20240,
+          duration: float = 5.0, workers: int = 2) -> list[dict[str, Any]]:
     """One row per plant and episode: its family and case, and the objective [%] against
-    the passive strut of the law and of the teacher with every road model."""
+    the passive strut of the law and of the teacher with every variant of ``models``
+    (name -> ``MPC`` keywords over :data:`TEACHER`)."""
     from ..callbacks import objective_score
 
     jobs = [(p, m) for p in plants for m in models]
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
         refs = {p: pool.submit(_reference_returns, p, seed, duration) for p in plants}
-        futs = {j: pool.submit(_teacher_returns, *j, seed, duration) for j in jobs}
+        futs = {(p, m): pool.submit(_teacher_returns, p, models[m], seed, duration)
+                for p, m in jobs}
         refs = {p: f.result() for p, f in refs.items()}
         teacher = {j: f.result() for j, f in futs.items()}
     scen = scenarios(seed, duration)
@@ -100,8 +118,8 @@ def sweep(models: Sequence[str] = tuple(MODELS), plants: Sequence[str] = ("paper
 
 
 def pick(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
-    """The rule: the road model with the highest mean objective over all rows; with the
-    mean per plant and family of the law and of every model."""
+    """The rule: the variant with the highest mean objective over all rows; with the
+    mean per plant and family of the law and of every variant."""
     models = list(rows[0]["teacher"])
     mean = {m: float(np.mean([r["teacher"][m] for r in rows])) for m in models}
     best = max(models, key=lambda m: mean[m])
@@ -122,11 +140,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, required=True, help="the JSON file to write")
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
     ap.add_argument("--duration", type=float, default=5.0, help="episode length [s]")
+    ap.add_argument("--study", choices=sorted(STUDIES), default="road",
+                    help="road: the road models (MODELS); horizon: the picked road model "
+                         "over three horizons (HORIZONS)")
+    ap.add_argument("--plants", default="paper,field", help="comma-separated plants")
     args = ap.parse_args(argv)
-    rows = sweep(workers=args.workers, duration=args.duration)
+    plants = [p.strip() for p in args.plants.split(",") if p.strip()]
+    unknown = sorted(set(plants) - set(LAWS))
+    if unknown or not plants:
+        ap.error(f"--plants: unknown plant(s) {unknown}; valid: {sorted(LAWS)}")
+    models = STUDIES[args.study]
+    rows = sweep(models, plants, workers=args.workers, duration=args.duration)
     args_given = sys.argv[1:] if argv is None else list(argv)
     result = {"command": " ".join(["python -m agents.distill.road_model", *args_given]),
-              "teacher": TEACHER, "models": MODELS, **pick(rows), "rows": rows}
+              "teacher": TEACHER, "models": models, **pick(rows), "rows": rows}
     from hps_gym.files import write_atomic
 
     write_atomic(args.out, json.dumps(result, indent=1) + "\n")
@@ -139,12 +166,12 @@ if __name__ == "__main__":
     raise SystemExit(main())
 
 
-def render(result: Mapping[str, Any]) -> list[str]:
+def render(result: Mapping[str, Any], what: str = "road model") -> list[str]:
     """Markdown lines of a study's result: the mean objective per plant and family of the
-    law and of every road model, the pick in bold."""
+    law and of every variant (``what`` heads their column), the pick in bold."""
     groups = result["per_plant_family"]
     keys = list(groups)
-    lines = ["| road model | " + " | ".join(f"{k} (n = {groups[k]['n']})" for k in keys)
+    lines = [f"| {what} | " + " | ".join(f"{k} (n = {groups[k]['n']})" for k in keys)
              + " | mean |", "|---|" + "---|" * (len(keys) + 1)]
     law_mean = float(np.mean([r["law_objective"] for r in result["rows"]]))
     lines.append("| best law | " + " | ".join(f"{groups[k]['law']:+.2f}" for k in keys)
