@@ -204,14 +204,13 @@ class ResidualExportedPolicy(ExportedPolicy):
         super().__init__(*args, **kwargs)
         from hps_gym.controllers.residual import ResidualLaw
 
-        if self.frame_stack != 1:
-            raise ValueError("a residual agent with frame stacking is not supported")
         self.residual_spec = dict(residual)
         self.law = ResidualLaw.from_spec(self.residual_spec, self.env_kwargs)
 
-    def correction(self, observation: np.ndarray) -> np.ndarray:
-        """The network's correction in [-1, 1] (before ``scale``), (1,) or (n, 1)."""
-        return super().predict(observation)[0]
+    def correction(self, observation: np.ndarray, episode_start: Any = None) -> np.ndarray:
+        """The network's correction in [-1, 1] (before ``scale``), (1,) or (n, 1); with
+        frame stacking the network sees the history, the law the current observation."""
+        return super().predict(observation, episode_start=episode_start)[0]
 
     def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, None]:
@@ -221,8 +220,8 @@ class ResidualExportedPolicy(ExportedPolicy):
         obs = np.asarray(observation)
         single = obs.ndim == 1
         batch = obs.reshape(1, -1) if single else obs
-        y = residual_action(base_actions(self.law.base, batch), self.correction(batch),
-                            self.law.scale)
+        y = residual_action(base_actions(self.law.base, batch),
+                            self.correction(batch, episode_start), self.law.scale)
         return (y[0] if single else y), None
 
 

@@ -246,3 +246,103 @@ def test_pairs_rejects_a_plant_the_recipe_has_not(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["--agent", "x", "--plants", "feild", "--records", str(tmp_path)])
     assert "'feild'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("entry, words", [
+    ({"residual": {"law": "hybrid"}}, ["residual.law", "hybrid", "mixed_sh_add"]),
+    ({"residual": {"scale": 0.0}}, ["residual.scale=0.0"]),
+    ({"residual": {"lawz": "add"}}, ["lawz", "scale"]),
+    ({"residual": {}, "plants": ["paper", "field"]}, ["residual", "one plant"]),
+])
+def test_residual_recipe_errors_name_the_key(entry, words):
+    from agents.config import ConfigError
+
+    with pytest.raises(ConfigError) as err:
+        _recipe(**entry)
+    for w in words:
+        assert w in str(err.value)
+
+
+def test_residual_targets_are_the_teacher_minus_the_law_over_the_scale():
+    from agents.distill.run import fit_targets, residual_spec
+    from hps_gym.controllers.residual import base_actions, make_controller
+
+    cfg = _recipe(residual={"law": "mixed_sh_add", "scale": 2.0})
+    spec = residual_spec(cfg)
+    assert spec["law"] == "mixed_sh_add" and spec["scale"] == 2.0
+    assert set(spec["gains"]) >= {"crossover_hz", "on_action", "off_action"}
+    rng = np.random.default_rng(0)
+    n_obs = 6 + 1 + 2  # sensors, strut pressure, two preview points
+    obs = rng.normal(size=(50, cfg.frame_stack * n_obs)).astype(np.float32)
+    law = base_actions(make_controller("mixed_sh_add", {"plant": "paper", **cfg.env_kwargs},
+                                       **spec["gains"]), obs[:, -n_obs:])
+    label = np.clip(law + rng.uniform(-0.5, 0.5, 50), -1, 1).astype(np.float32)
+    target = fit_targets(obs, label, cfg, spec)
+    np.testing.assert_allclose(target, (label - law) / 2.0, atol=1e-6)
+    one = fit_targets(obs, label, replace(cfg, residual=replace(cfg.residual, scale=0.1)),
+                      {**spec, "scale": 0.1})
+    assert one.min() >= -1.0 and one.max() <= 1.0 and np.abs(one).max() == 1.0
+    assert fit_targets(obs, label, _recipe(), None) is label
+
+
+def test_residual_agent_with_a_history_adds_the_law_on_the_current_observation(tmp_path):
+    from agents.pretrained import (
+        ExportedPolicy,
+        ResidualExportedPolicy,
+        load_exported,
+        write_exported,
+    )
+    from hps_gym.controllers.residual import base_actions, make_controller
+
+    rng = np.random.default_rng(1)
+    n_obs, stack = 7, 3
+    layers = [(rng.normal(size=(4, n_obs * stack)).astype(np.float32),
+               rng.normal(size=4).astype(np.float32)),
+              (rng.normal(size=(1, 4)).astype(np.float32), np.zeros(1, np.float32))]
+    gains = {"crossover_hz": 1.4, "on_action": -0.2, "off_action": 0.7}
+    env_kwargs = {"observation": "sensors", "strut_pressure": True}
+    args = (layers, ["relu", "identity"], "tanh", np.array([-1.0], np.float32),
+            np.array([1.0], np.float32), None, env_kwargs)
+    write_exported(tmp_path / "net", *args, {}, stack)
+    write_exported(tmp_path / "res", *args,
+                   {"residual": {"law": "mixed_sh_add", "scale": 0.5, "gains": gains}}, stack)
+    net, res = load_exported(tmp_path / "net"), load_exported(tmp_path / "res")
+    assert isinstance(res, ResidualExportedPolicy) and type(net) is ExportedPolicy
+    law = make_controller("mixed_sh_add", env_kwargs, **gains)
+    obs = rng.normal(size=(6, 2, n_obs)).astype(np.float32)
+    for t in range(len(obs)):
+        start = np.array([t == 3, False])
+        want = np.clip(base_actions(law, obs[t]) + 0.5 * net.predict(obs[t], None, start)[0][:, 0],
+                       -1, 1)
+        np.testing.assert_allclose(res.predict(obs[t], None, start)[0][:, 0], want, atol=1e-6)
+
+
+@needs_casadi
+def test_residual_run_exports_residual_agents_that_fit_the_teacher_minus_the_law(tmp_path):
+    from agents.distill.run import residual_spec, run
+    from agents.pretrained import ResidualExportedPolicy, load_exported
+
+    cfg = _recipe(rounds=1, beta=[1.0], residual={"scale": 2.0})
+    run(cfg, tmp_path / "r", [])
+    picked = load_exported(tmp_path / "r" / "best")
+    assert isinstance(picked, ResidualExportedPolicy)
+    assert picked.residual_spec == residual_spec(cfg) and picked.frame_stack == 2
+    with np.load(tmp_path / "r" / "labels" / "round_0.npz") as data:
+        x, label = data["obs"], data["label"]
+    # replay the labelled inputs step by step (30 steps an episode): the law plus the
+    # scaled correction, before the valve's clip, is what the fit's error (in action
+    # units) measures; the clipped action is no further from the teacher
+    n_obs = x.shape[1] // 2
+    law = picked.law.base
+    unclipped, acts = [], []
+    picked.reset()
+    for t in range(len(x)):
+        obs, start = x[t, -n_obs:], np.array([t % 30 == 0])
+        corr = picked.correction(obs, start)[0]
+        unclipped.append(float(law.predict(obs[None])[0][0, 0]) + 2.0 * float(corr))
+        acts.append(float(np.clip(unclipped[-1], -1.0, 1.0)))
+    curves = (tmp_path / "r" / "curves.csv").read_text().splitlines()
+    train_mse = float(curves[1].split(",")[curves[0].split(",").index("train_mse")])
+    assert float(np.mean((np.array(unclipped) - label) ** 2)) == pytest.approx(train_mse,
+                                                                                rel=1e-3)
+    assert float(np.mean((np.array(acts) - label) ** 2)) <= train_mse * (1 + 1e-6)

@@ -22,8 +22,7 @@ from ..callbacks import OBSERVATION_KEYS
 from ..config.files import config_path, read_yaml
 from ..config.schema import ConfigError
 
-__all__ = ["DistillConfig", "FitConfig", "TeacherConfig", "load_recipe"]
-
+__all__ = ["DistillConfig", "FitConfig", "ResidualConfig", "TeacherConfig", "load_recipe"]
 
 
 @dataclass(frozen=True)
@@ -75,6 +74,25 @@ class FitConfig:
 
 
 @dataclass(frozen=True)
+class ResidualConfig:
+    """A residual student: ``action = clip(law(obs) + scale * net(obs), -1, 1)``.
+
+    The network is fitted to the teacher's action minus the law's, divided by ``scale``
+    (:mod:`hps_gym.controllers.residual`), so where the network is unsure it stays near
+    the law. The law runs with its tuned gains of the recipe's one plant.
+
+    Attributes:
+        law: An observation-only law
+            (:data:`hps_gym.controllers.residual.OBSERVATION_ONLY_LAWS`).
+        scale: The correction's full scale [action units]; 2 reaches every opening from
+            every law action, so no target is clipped.
+    """
+
+    law: str = "mixed_sh_add"
+    scale: float = 2.0
+
+
+@dataclass(frozen=True)
 class DistillConfig:
     """A DAgger recipe (see the module docstring).
 
@@ -100,6 +118,7 @@ class DistillConfig:
         seed: Seed of the mixing draws, the payload draws and the network.
         workers: Labelling processes.
         validation_seeds: Seeds of the benchmark's validation split each round is scored on.
+        residual: A residual student over a law (None: the network gives the action).
     """
 
     teacher: TeacherConfig = field(default_factory=TeacherConfig)
@@ -119,6 +138,7 @@ class DistillConfig:
     seed: int = 0
     workers: int = 2
     validation_seeds: int = 2
+    residual: ResidualConfig | None = None
 
     def __post_init__(self) -> None:
         _check(self)
@@ -171,6 +191,22 @@ def _check(c: DistillConfig) -> None:
             or not 0.0 <= f.validation_fraction < 1.0:
         raise ConfigError(f"fit={asdict(f)}: epochs and batch_size must be positive, "
                           "learning_rate > 0, weight_decay >= 0, validation_fraction in [0, 1)")
+    if c.residual is not None:
+        _check_residual(c.residual, c.plants)
+
+
+def _check_residual(r: ResidualConfig, plants: tuple[str, ...]) -> None:
+    from hps_gym.controllers.residual import check_base
+
+    try:
+        check_base(r.law)
+    except ValueError as exc:
+        raise ConfigError(f"residual.law: {exc}") from None
+    if not r.scale > 0.0:
+        raise ConfigError(f"residual.scale={r.scale!r} must be positive")
+    if len(plants) != 1:
+        raise ConfigError(f"residual: the law runs with one plant's tuned gains; plants="
+                          f"{list(plants)} must name one plant")
 
 
 def _sub(cls: type, name: str, value: Any) -> Any:
@@ -198,6 +234,8 @@ def recipe_from_mapping(entry: Mapping[str, Any]) -> DistillConfig:
     kw = dict(entry)
     kw["teacher"] = _sub(TeacherConfig, "teacher", kw.get("teacher"))
     kw["fit"] = _sub(FitConfig, "fit", kw.get("fit"))
+    if kw.get("residual") is not None:
+        kw["residual"] = _sub(ResidualConfig, "residual", kw["residual"])
     for k in ("plants", "beta", "net_arch"):
         if k in kw:
             kw[k] = tuple(kw[k])

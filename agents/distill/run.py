@@ -3,9 +3,13 @@
 Each round labels the episodes of :func:`round_tasks` in parallel processes
 (:func:`agents.distill.labels.label_episode`), adds them to the dataset, refits the
 student (:func:`agents.distill.fit.fit_student`) and scores it on the benchmark's
-validation split (both plants, the benchmark reward, the objective score against the
-passive strut, as ``hps-gym train`` validates). The selection rule, fixed before any
+validation split (the recipe's plants, the benchmark reward, the objective score against
+the passive strut, as ``hps-gym train`` validates). The selection rule, fixed before any
 evaluation: the round with the highest mean validation objective.
+
+A recipe with ``residual`` fits the network to the teacher's action minus its law's
+(:func:`fit_targets`), and every exported round is a residual agent over that law
+(:class:`agents.pretrained.ResidualExportedPolicy`), which the next round's episodes play.
 
 A run folder holds ``config.yml`` (the resolved recipe), ``command.txt``,
 ``versions.yml``, ``curves.csv`` (one row per round), ``summary.yml`` (the pick and the
@@ -43,7 +47,7 @@ from .config import DistillConfig, load_recipe
 from .fit import Student, fit_student
 from .labels import EpisodeTask, label_episode
 
-__all__ = ["main", "round_tasks", "run"]
+__all__ = ["fit_targets", "main", "residual_spec", "round_tasks", "run"]
 
 RECORDS = ("config.yml", "command.txt", "versions.yml", "curves.csv", "summary.yml")
 
@@ -118,6 +122,42 @@ def trained_on(cfg: DistillConfig) -> dict[str, Any]:
             "payloads": cfg.payload_fraction > 0, "plants": list(cfg.plants)}
 
 
+def residual_spec(cfg: DistillConfig) -> dict[str, Any] | None:
+    """A residual recipe's law as an exported agent stores it: ``{law, scale, gains}``,
+    the gains the plant's tuned ones; None without ``residual``."""
+    if cfg.residual is None:
+        return None
+    from hps_gym.controllers.residual import resolved_gains
+
+    law = cfg.residual.law
+    return {"law": law, "scale": float(cfg.residual.scale),
+            "gains": resolved_gains(law, {"plant": cfg.plants[0]})}
+
+
+def fit_targets(obs: np.ndarray, label: np.ndarray, cfg: DistillConfig,
+                spec: dict[str, Any] | None) -> np.ndarray:
+    """What the network is fitted to: the teacher's actions, or for a residual student the
+    teacher's action minus the law's on the current observation (the last of the stacked
+    ``obs``), over ``scale``, clipped to [-1, 1]."""
+    if spec is None:
+        return label
+    from hps_gym.controllers.residual import ResidualLaw, base_actions
+
+    law = ResidualLaw.from_spec(spec, {**cfg.env_kwargs, "plant": cfg.plants[0]})
+    base = base_actions(law.base, obs[:, -(obs.shape[1] // cfg.frame_stack):])
+    return np.clip((label - base) / spec["scale"], -1.0, 1.0).astype(np.float32)
+
+
+def _action_units(rec: dict[str, Any], spec: dict[str, Any] | None) -> dict[str, Any]:
+    """The fit's errors in action units: a residual's target is the action over
+    ``scale``, so its squared errors scale by ``scale**2`` (exact where no target is
+    clipped, always with ``scale`` 2)."""
+    if spec is None:
+        return rec
+    k = spec["scale"] ** 2
+    return {**rec, "train_mse": rec["train_mse"] * k, "heldout_mse": rec["heldout_mse"] * k}
+
+
 def _export(student: Student, folder: Path, cfg: DistillConfig, meta: dict[str, Any]) -> Path:
     from ..pretrained import write_exported
 
@@ -129,8 +169,8 @@ def _export(student: Student, folder: Path, cfg: DistillConfig, meta: dict[str, 
 
 def validate(folder: Path, cfg: DistillConfig, passive: dict[str, np.ndarray] | None = None
              ) -> tuple[dict[str, float], dict[str, np.ndarray]]:
-    """Validation objective of an exported student: the mean over both plants' episodes
-    and per plant (``val_objective_<plant>``); and the passive strut's metrics."""
+    """Validation objective of an exported student: the mean over the recipe's plants'
+    episodes and per plant (``val_objective_<plant>``); and the passive strut's metrics."""
     from ..callbacks import objective_score, passive_act, rollout_metrics, suite_scenarios
     from ..pretrained import load_exported
 
@@ -180,6 +220,7 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
     folder: Path | None = None
     passive = None
     n_ep = 0
+    spec = residual_spec(cfg)
     for r in range(cfg.rounds):
         path = out / "labels" / f"round_{r}.npz"
         if not path.is_file():
@@ -195,15 +236,16 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
         label_wall = float(lab.get("label_wall_s", np.nan))
         t_fit = time.perf_counter()
         xs.append(lab["obs"])
-        ys.append(lab["label"])
+        ys.append(fit_targets(lab["obs"], lab["label"], cfg, spec))
         eps.append(np.repeat(np.arange(n_ep, n_ep + len(lab["length"])), lab["length"]))
         n_ep += len(lab["length"])
         x, y, e = np.concatenate(xs), np.concatenate(ys), np.concatenate(eps)
         student, rec = fit_student(x, y, e, cfg.net_arch, cfg.fit, cfg.seed + r, student)
+        rec = _action_units(rec, spec)
         meta = {"name": "distilled", "algo": "dagger", "seed": cfg.seed, "round": r,
                 "command": "hps-gym distill " + shlex.join(argv),
                 "teacher": asdict(cfg.teacher), "labels": int(len(y)),
-                "trained_on": trained_on(cfg)}
+                "trained_on": trained_on(cfg), **({"residual": spec} if spec else {})}
         folder = _export(student, out / f"round_{r}", cfg, meta)
         scores, passive = validate(folder, cfg, passive)
         elapsed += label_wall + time.perf_counter() - t_fit
@@ -227,8 +269,9 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
     if (out / "best").exists():
         shutil.rmtree(out / "best")
     shutil.copytree(out / f"round_{best['round']}", out / "best")
+    plants = "both plants" if len(cfg.plants) > 1 else f"the {cfg.plants[0]} plant"
     summary = {"selection_rule": "the round with the highest mean validation objective "
-               "(both plants, the benchmark's validation split)",
+               f"({plants}, the benchmark's validation split)",
                "best_round": int(best["round"]), "best": best,
                "labels": int(rows[-1]["labels"]),
                "wall_time_s": rows[-1]["wall_time_s"]}
