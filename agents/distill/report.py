@@ -12,7 +12,6 @@ page is this function's output.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 from collections.abc import Sequence
 from pathlib import Path
@@ -22,6 +21,14 @@ import numpy as np
 import yaml
 
 from hps_gym.optimal.road_prediction import AR_RIDGE
+
+from .report_studies import (
+    csv_rows,
+    horizon_section,
+    pair_lines,
+    refit_section,
+    road_model_section,
+)
 
 __all__ = ["render", "main"]
 
@@ -45,11 +52,6 @@ RECORDS = ROOT / "docs" / "agents" / "distill" / RUNS[0][1]
 EVALUATION = ROOT / "docs" / "evaluation"
 NAME = RUNS[0][0]
 FAMILIES = ("sine", "bump", "iso", "heldout", "all")
-
-
-def _rows(path: Path) -> list[dict[str, str]]:
-    with open(path, newline="", encoding="utf-8") as fh:
-        return list(csv.DictReader(fh))
 
 
 def _ceiling_csv() -> Path:
@@ -187,16 +189,8 @@ def _pairs(name: str, records: Path) -> list[str]:
            "a road seed share its road, so n overstates the independent draws):", "",
            "| plant | family | best law | law | picked round | difference [95 % CI] | n |",
            "|---|---|---|---|---|---|---|"]
-    out += _pair_lines(path)
+    out += pair_lines(path)
     return [*out, "", *_teacher_pairs(records)]
-
-
-def _pair_lines(path: Path) -> list[str]:
-    """The table rows of a ``pairs.csv`` or ``teacher_pairs.csv``."""
-    return [f"| {r['plant']} | {r['family']} | {r['law']} | "
-            f"{float(r['law_objective']):+.2f} | {float(r['student_objective']):+.2f} | "
-            f"{float(r['difference']):+.2f} [{float(r['difference_lo']):+.2f}, "
-            f"{float(r['difference_hi']):+.2f}] | {r['n']} |" for r in _rows(path)]
 
 
 def _teacher_pairs(records: Path) -> list[str]:
@@ -210,18 +204,18 @@ def _teacher_pairs(records: Path) -> list[str]:
            "student of it could at best imitate:", "",
            "| plant | family | best law | law | teacher | difference [95 % CI] | n |",
            "|---|---|---|---|---|---|---|"]
-    out += _pair_lines(path)
+    out += pair_lines(path)
     return [*out, ""]
 
 
 def _evaluation(name: str, evaluation: Path) -> list[str]:
     summary, comp = evaluation / "summary.csv", evaluation / "comparisons.csv"
     key = f"agent:{name}"
-    rows = [r for r in _rows(summary) if r["controller"] == key and r["family"] in FAMILIES
+    rows = [r for r in csv_rows(summary) if r["controller"] == key and r["family"] in FAMILIES
             ] if summary.is_file() else []
     if not rows:
         return [f"`{key}` has no rows in `{summary.relative_to(ROOT)}` yet."]
-    pairs = {(r["plant"], r["family"]): r for r in _rows(comp) if r["controller"] == key}
+    pairs = {(r["plant"], r["family"]): r for r in csv_rows(comp) if r["controller"] == key}
     verdicts: dict[tuple[str, str], list[str]] = {}
     for (plant, fam), c in pairs.items():
         if fam != "all":
@@ -248,7 +242,7 @@ def _evaluation(name: str, evaluation: Path) -> list[str]:
 
 
 def _ceiling(name: str, path: Path) -> list[str]:
-    rows = _rows(path)
+    rows = csv_rows(path)
     key = f"agent:{name}"
     if not any(r["controller"] == key for r in rows):
         return [f"`{key}` has no rows in the ceiling study yet."]
@@ -281,7 +275,7 @@ def _ceiling(name: str, path: Path) -> list[str]:
 def _run_section(name: str, records: Path, recipe: str) -> list[str]:
     cfg = yaml.safe_load((records / "config.yml").read_text())
     summary = yaml.safe_load((records / "summary.yml").read_text())
-    curves = _rows(records / "curves.csv")
+    curves = csv_rows(records / "curves.csv")
     command = (records / "command.txt").read_text().strip()
     step = summary.get("step_us")
     lines = [f"### `{name}` (`configs/{recipe}.yml`)", "",
@@ -292,7 +286,7 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
              f"Picked: round {summary['best_round']}. Labelled steps: "
              f"{int(summary['labels']):,}; wall time of the run: "
              f"{float(summary['wall_time_s']) / 60:.1f} min.", "", *_bar(records, summary["best"]),
-             *_pairs(name, records), *_refit(records)]
+             *_pairs(name, records), *refit_section(records)]
     if step:
         lines += [f"Step of the exported policy when it was shipped (`predict` on one "
                   f"observation, numpy, {step['n']:,} steps of the labels): p50 "
@@ -301,75 +295,11 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
     return lines
 
 
-def _refit(records: Path) -> list[str]:
-    """The study's Markdown (from ``records/refit.csv`` and the picks' pairs files), or
-    nothing when the run has no refit record."""
-    from .refit import CSV, pairs_file, pick, read
-
-    rows = read(records / CSV)
-    if not rows:
-        return []
-    out = ["Refits of the run's labels (`python -m agents.distill.refit --run <run folder> "
-           f"--records {records.relative_to(ROOT)}`, "
-           "`refit.csv`): fresh students fitted on every round's labels at once, per scope "
-           "the generalist (`both`: both plants' labels, scored on both) and a specialist "
-           "per plant (its labels only, scored on it); the run's own pick a candidate. "
-           "Rule, fixed before the study: per scope, the highest validation objective "
-           "(in bold). Updates/s at the load shown (1-minute load average at the fit's end, "
-           "2 cores); the run's pick's mse are on its own round's labels and split:", "",
-           "| scope | fit | labels | updates | updates/s | load | train / held-out mse | "
-           "validation paper | field | scope's score |", "|" + "---|" * 10]
-    for scope in dict.fromkeys(r["scope"] for r in rows):
-        best = pick(rows, scope)
-        for r in (r for r in rows if r["scope"] == scope):
-            b = "**" if r is best else ""
-            fit = (f"{r['net_arch']}, {r['epochs']} epochs" if r["net_arch"] else
-                   f"the run's pick (round {r['fit'].rsplit('-', 1)[-1]}, both plants)")
-            cells = [f"{float(r[k]):+.2f}" if r[k] not in ("", "nan") else "n/a"
-                     for k in ("val_objective_paper", "val_objective_field")]
-            if scope != "both":
-                cells = [c if k == scope else "" for c, k in zip(cells, ("paper", "field"))]
-            out.append(f"| {scope} | {fit} | {int(r['labels']):,} | {int(r['updates']):,} | "
-                       f"{float(r['updates_per_s']):.0f} | {r['load_1min']} | "
-                       f"{float(r['train_mse']):.4f} / {float(r['heldout_mse']):.4f} | "
-                       + " | ".join(cells) + f" | {b}{float(r['val_objective']):+.2f}{b} |")
-    for scope in dict.fromkeys(r["scope"] for r in rows):
-        path = records / pairs_file(scope)
-        if path.is_file():
-            out += ["", f"The `{scope}` pick against each plant's validation-best law, paired "
-                    f"per validation episode (`{path.name}`: `python -m agents.distill.pairs "
-                    f"--agent <run folder>/refit/best-{scope} "
-                    f"{'' if scope == 'both' else f'--plants {scope} '}--name {path.name} "
-                    "--records "
-                    f"{records.relative_to(ROOT)}`):", "",
-                    "| plant | family | best law | law | pick | difference [95 % CI] | n |",
-                    "|---|---|---|---|---|---|---|", *_pair_lines(path)]
-    return [*out, ""]
-
-
 def _road_phrase(records: Path) -> str:
     teacher = yaml.safe_load((records / "config.yml").read_text())["teacher"]
     if teacher.get("road_window"):
         return ", which predicts the road by an AR(2) fit of the road driven"
     return "" if not teacher.get("road_tau") else ", which extrapolates the road's rate"
-
-
-def _road_model(path: Path) -> list[str]:
-    if not path.is_file():
-        return []
-    from .road_model import render as road_table
-
-    result = json.loads(path.read_text())
-    return ["## The no-preview teacher's road model", "",
-            "Without preview the MPC predicts the road over its horizon from the road under "
-            "the tire now and the road it has driven (`hps_gym.optimal.road_prediction`). "
-            "Each road model below drove the no-preview teacher on training roads only (per "
-            "strut and load: one default-distribution road, one ISO 8608 road, four "
-            "stratified sines; 5 s each), scored against the passive strut on the same "
-            "episode; the rule, fixed before the study, picks the highest mean over both "
-            "plants (in bold). `rate T`: the rate now, decaying with time constant T [s]; "
-            "`ar2 W R`: an AR(2) fit of the last W steps, ridge R towards the 0.1 s decay. "
-            f"Command: `{result['command']}`.", "", *road_table(result), ""]
 
 
 def _and(names: Sequence[str]) -> str:
@@ -462,7 +392,8 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
     ]
     for n, rec, recipe in runs:
         lines += _run_section(n, rec, recipe)
-    lines += _road_model(base / "road_model.json")
+    lines += road_model_section(base / "road_model.json")
+    lines += horizon_section(base / "teacher_horizon_field.json")
     lines += _between(runs)
     lines += _step_cost(base / "policy_step.json", runs[0][0])
     lines += ["## Evaluation (`hps-gym evaluate`)", ""]

@@ -1,0 +1,112 @@
+"""The distillation page's studies on a run's labels and on its teacher.
+
+Sections of ``docs/distillation.md`` (:mod:`agents.distill.report`): the refit of a run's
+labels (:mod:`agents.distill.refit`), the no-preview teacher's road model and its horizon
+(:mod:`agents.distill.road_model`).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+__all__ = ["csv_rows", "horizon_section", "pair_lines", "refit_section",
+           "road_model_section"]
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def csv_rows(path: Path) -> list[dict[str, str]]:
+    """The rows of a CSV file with a header."""
+    with open(path, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def pair_lines(path: Path) -> list[str]:
+    """The table rows of a ``pairs.csv`` or ``teacher_pairs.csv``
+    (:mod:`agents.distill.pairs`)."""
+    return [f"| {r['plant']} | {r['family']} | {r['law']} | "
+            f"{float(r['law_objective']):+.2f} | {float(r['student_objective']):+.2f} | "
+            f"{float(r['difference']):+.2f} [{float(r['difference_lo']):+.2f}, "
+            f"{float(r['difference_hi']):+.2f}] | {r['n']} |" for r in csv_rows(path)]
+
+
+def refit_section(records: Path) -> list[str]:
+    """The study's Markdown (from ``records/refit.csv`` and the picks' pairs files), or
+    nothing when the run has no refit record."""
+    from .refit import CSV, pairs_file, pick, read
+
+    rows = read(records / CSV)
+    if not rows:
+        return []
+    out = ["Refits of the run's labels (`python -m agents.distill.refit --run <run folder> "
+           f"--records {records.relative_to(ROOT)}`, "
+           "`refit.csv`): fresh students fitted on every round's labels at once, per scope "
+           "the generalist (`both`: both plants' labels, scored on both) and a specialist "
+           "per plant (its labels only, scored on it); the run's own pick a candidate. "
+           "Rule, fixed before the study: per scope, the highest validation objective "
+           "(in bold). Updates/s at the load shown (1-minute load average at the fit's end, "
+           "2 cores); the run's pick's mse are on its own round's labels and split:", "",
+           "| scope | fit | labels | updates | updates/s | load | train / held-out mse | "
+           "validation paper | field | scope's score |", "|" + "---|" * 10]
+    for scope in dict.fromkeys(r["scope"] for r in rows):
+        best = pick(rows, scope)
+        for r in (r for r in rows if r["scope"] == scope):
+            b = "**" if r is best else ""
+            fit = (f"{r['net_arch']}, {r['epochs']} epochs" if r["net_arch"] else
+                   f"the run's pick (round {r['fit'].rsplit('-', 1)[-1]}, both plants)")
+            cells = [f"{float(r[k]):+.2f}" if r[k] not in ("", "nan") else "n/a"
+                     for k in ("val_objective_paper", "val_objective_field")]
+            if scope != "both":
+                cells = [c if k == scope else "" for c, k in zip(cells, ("paper", "field"))]
+            out.append(f"| {scope} | {fit} | {int(r['labels']):,} | {int(r['updates']):,} | "
+                       f"{float(r['updates_per_s']):.0f} | {r['load_1min']} | "
+                       f"{float(r['train_mse']):.4f} / {float(r['heldout_mse']):.4f} | "
+                       + " | ".join(cells) + f" | {b}{float(r['val_objective']):+.2f}{b} |")
+    for scope in dict.fromkeys(r["scope"] for r in rows):
+        path = records / pairs_file(scope)
+        if path.is_file():
+            out += ["", f"The `{scope}` pick against each plant's validation-best law, paired "
+                    f"per validation episode (`{path.name}`: `python -m agents.distill.pairs "
+                    f"--agent <run folder>/refit/best-{scope} "
+                    f"{'' if scope == 'both' else f'--plants {scope} '}--name {path.name} "
+                    "--records "
+                    f"{records.relative_to(ROOT)}`):", "",
+                    "| plant | family | best law | law | pick | difference [95 % CI] | n |",
+                    "|---|---|---|---|---|---|---|", *pair_lines(path)]
+    return [*out, ""]
+
+
+def road_model_section(path: Path) -> list[str]:
+    if not path.is_file():
+        return []
+    from .road_model import render as road_table
+
+    result = json.loads(path.read_text())
+    return ["## The no-preview teacher's road model", "",
+            "Without preview the MPC predicts the road over its horizon from the road under "
+            "the tire now and the road it has driven (`hps_gym.optimal.road_prediction`). "
+            "Each road model below drove the no-preview teacher on training roads only (per "
+            "strut and load: one default-distribution road, one ISO 8608 road, four "
+            "stratified sines; 5 s each), scored against the passive strut on the same "
+            "episode; the rule, fixed before the study, picks the highest mean over both "
+            "plants (in bold). `rate T`: the rate now, decaying with time constant T [s]; "
+            "`ar2 W R`: an AR(2) fit of the last W steps, ridge R towards the 0.1 s decay. "
+            f"Command: `{result['command']}`.", "", *road_table(result), ""]
+
+
+
+
+def horizon_section(path: Path) -> list[str]:
+    """The field plant's teacher over three horizons (``teacher_horizon_field.json``)."""
+    if not path.is_file():
+        return []
+    from .road_model import render as table
+
+    result = json.loads(path.read_text())
+    return ["## The no-preview teacher's horizon on the field plant", "",
+            "The same training episodes on the field plant, the picked road model (AR(2) "
+            "over 100 steps, ridge 0.001) with a horizon of 20, 40 and 80 control steps; the "
+            "rule, fixed before the study, picks the highest mean (in bold). "
+            f"Command: `{result['command']}`.", "", *table(result, "teacher"), ""]
