@@ -38,13 +38,17 @@ RUNS: tuple[tuple[str, str, str], ...] = (
     ("distill-preview-v2", "mpc-preview-v2", "distill/mpc_preview_v2"),
     ("distill-full", "mpc-full", "distill/mpc_full"),
     ("distill-sensors", "mpc-sensors", "distill/mpc_sensors"),
-    ("distill-sensors-ar", "mpc-sensors-ar", "distill/mpc_sensors_ar"))
+    ("distill-sensors-ar", "mpc-sensors-ar", "distill/mpc_sensors_ar"),
+    ("distill-sensors-ar-paper", "mpc-sensors-ar-paper", "distill/mpc_sensors_ar_paper"),
+    ("distill-sensors-ar-paper-residual", "mpc-sensors-ar-paper-residual",
+     "distill/mpc_sensors_ar_paper_residual"))
 """(agent name, records folder under ``docs/agents/distill``, recipe) of each run; the
 agent is in ``agents/pretrained`` when the run was shipped."""
 DIAGNOSTIC = frozenset({"distill-full"})
 """Runs whose student reads what a truck cannot measure (the full state): they show what
 the sensors cost and take no part in the pick between the recipes."""
-SENSORS_ONLY = frozenset({"distill-sensors", "distill-sensors-ar"})
+SENSORS_ONLY = frozenset({"distill-sensors", "distill-sensors-ar", "distill-sensors-ar-paper",
+                          "distill-sensors-ar-paper-residual"})
 """Runs whose student reads the sensors without road preview (taught by the MPC without
 preview). Their bar is the laws and the sensors-only agents, not the preview students:
 they are listed beside the pick between the preview recipes, outside it."""
@@ -108,10 +112,21 @@ def _recipe(cfg: dict[str, Any]) -> list[str]:
         + f") on plants {cfg['plants']}, each strut, full and "
         f"empty, {cfg['payload_fraction']:.0%} of them with a payload drawn uniform in "
         f"[0, 1]; {cfg['duration']:g} s each.",
+        *_residual(cfg),
         f"- **Mixing**: per round, the probability that a step plays the teacher's action: "
         f"{cfg['beta']} (DAgger; every visited state is labelled by the teacher).",
         f"- **Labelling processes**: {cfg['workers']}.",
     ]
+
+
+def _residual(cfg: dict[str, Any]) -> list[str]:
+    r = cfg.get("residual")
+    if not r:
+        return []
+    return [f"- **Residual**: the student's action is `clip({r['law']}(obs) + {r['scale']:g} "
+            "net(obs), -1, 1)`, the law with the plant's tuned gains on the current "
+            f"observation; the network is fitted to (teacher - law) / {r['scale']:g} "
+            "(`agents.distill.run.fit_targets`), and the mse below are in action units."]
 
 
 def _round_table(curves: list[dict[str, str]]) -> list[str]:
@@ -296,10 +311,17 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
 
 
 def _road_phrase(records: Path) -> str:
-    teacher = yaml.safe_load((records / "config.yml").read_text())["teacher"]
+    cfg = yaml.safe_load((records / "config.yml").read_text())
+    teacher = cfg["teacher"]
     if teacher.get("road_window"):
-        return ", which predicts the road by an AR(2) fit of the road driven"
-    return "" if not teacher.get("road_tau") else ", which extrapolates the road's rate"
+        road = ", which predicts the road by an AR(2) fit of the road driven"
+    else:
+        road = "" if not teacher.get("road_tau") else ", which extrapolates the road's rate"
+    if len(cfg["plants"]) == 1:
+        road += f", on the {cfg['plants'][0]} plant only"
+    if cfg.get("residual"):
+        road += f", as a correction to {cfg['residual']['law']}"
+    return road
 
 
 def _and(names: Sequence[str]) -> str:
@@ -324,8 +346,11 @@ def _between(runs: Sequence[tuple[str, Path, str]]) -> list[str]:
              + " | mean |", "|---|---|---|" + "---|" * (len(plants) + 1)]
     for name, b in best.items():
         lines.append(f"| `{name}` | {reads[name]} | {int(b['labels']):,} | "
-                     + " | ".join(f"{float(b[f'val_objective_{p}']):+.2f}" for p in plants)
+                     + " | ".join(f"{float(b[f'val_objective_{p}']):+.2f}"
+                                  if f"val_objective_{p}" in b else "" for p in plants)
                      + f" | {float(b['val_objective']):+.2f} |")
+    if any(sum(k.startswith("val_objective_") for k in b) == 1 for b in best.values()):
+        lines += ["", "A specialist (one plant) has that plant's score as its mean."]
     pick = max(sensors, key=lambda n: float(best[n]["val_objective"]))
     unshipped = [n for n in best if not _shipped(n)]
     lines += ["", f"The validation pick between the sensor recipes with preview is `{pick}`. "
