@@ -7,6 +7,10 @@ as ``ExportedPolicy.predict``; the dense layers sum in float32 in their own orde
 actions agree to float32 rounding (``tests/test_compiled_policy.py``: within 1e-5), not
 bit for bit. ``ExportedPolicy`` stays the reference that the benchmark's rows use.
 
+A residual agent (:class:`~agents.pretrained.ResidualExportedPolicy`) over an on-off law
+compiles too: the same call adds the law's opening on the current observation, in the
+law's own float64 arithmetic, to the scaled correction and clips the sum into [-1, 1].
+
     from agents import load_pretrained
     from agents.compiled_policy import CompiledPolicy
     policy = CompiledPolicy(load_pretrained("distill-preview"))
@@ -20,9 +24,36 @@ from typing import Any
 import numba
 import numpy as np
 
-__all__ = ["CompiledPolicy"]
+__all__ = ["LAW_CODES", "CompiledPolicy"]
 
 _ACT_CODES = {"identity": 0, "relu": 1, "tanh": 2}
+LAW_CODES = {"skyhook_on_off": 1, "groundhook_on_off": 2, "add": 3, "mixed_sh_add": 4}
+"""The on-off laws a compiled residual agent can add (the hard condition of each, as
+``hps_gym.controllers.hooks`` and ``hps_gym.controllers.acceleration`` state it)."""
+
+
+@numba.njit(cache=True)
+def _law(obs, idx, code, alpha, on, off):
+    v_rel, acc, v_body = np.float64(obs[idx[0]]), np.float64(obs[idx[1]]), np.float64(obs[idx[2]])
+    if code == 1:
+        hard = v_body * v_rel > 0.0
+    elif code == 2:
+        hard = -(v_body - v_rel) * v_rel > 0.0
+    elif code == 3:
+        hard = acc * v_rel > 0.0
+    elif acc * acc - alpha * alpha * v_body * v_body <= 0.0:
+        hard = v_body * v_rel > 0.0
+    else:
+        hard = acc * v_rel > 0.0
+    return on if hard else off
+
+
+@numba.njit(cache=True)
+def _residual_step(obs, hist, mean, std, clip, weights, biases, acts, tanh_out, low, high, out,
+                   idx, code, alpha, on, off, scale):
+    _step(obs, hist, mean, std, clip, weights, biases, acts, tanh_out, low, high, out)
+    base = _law(obs, idx, code, alpha, on, off)
+    out[0] = np.float32(min(max(base + scale * np.float64(out[0]), -1.0), 1.0))
 
 
 @numba.njit(cache=True, fastmath=True)
@@ -88,6 +119,7 @@ class CompiledPolicy:
         self._hist = np.zeros(n, np.float32)
         self._out = np.empty(self._low.shape[0], np.float32)
         self.env_kwargs = policy.env_kwargs
+        self._law = _law_args(policy)
 
     def reset(self) -> None:
         """Start a new episode: the history restarts from zeros."""
@@ -106,6 +138,33 @@ class CompiledPolicy:
                              f"shape {obs.shape}")
         if episode_start is not None and bool(np.asarray(episode_start).reshape(-1)[0]):
             self.reset()
-        _step(obs, self._hist, self._mean, self._std, self._clip, self._w, self._b,
-              self._acts, self._tanh, self._low, self._high, self._out)
+        args = (obs, self._hist, self._mean, self._std, self._clip, self._w, self._b,
+                self._acts, self._tanh, self._low, self._high, self._out)
+        if self._law is None:
+            _step(*args)
+        else:
+            _residual_step(*args, *self._law)
         return self._out.copy(), None
+
+
+def _law_args(policy: Any) -> tuple[Any, ...] | None:
+    """The compiled law's arguments of a residual agent (None for a plain policy).
+
+    Raises:
+        ValueError: a base law the kernel does not have (it has :data:`LAW_CODES`).
+    """
+    spec = getattr(policy, "residual_spec", None)
+    if spec is None:
+        return None
+    from hps_gym.controllers.strut import observation_indices
+
+    law = spec["law"]
+    if law not in LAW_CODES:
+        raise ValueError(f"residual law {law!r} not compiled; available {list(LAW_CODES)}")
+    base = policy.law.base
+    i = observation_indices(policy.env_kwargs)
+    idx = np.array([i["deflection_rate"], i["body_acc"], i["body_vel_est"]], np.int64)
+    alpha = float(getattr(base, "alpha", 0.0))
+    # the law's action as ``base_actions`` gives it: float32, then float64
+    on, off = (float(np.float32(base.on_action)), float(np.float32(base.off_action)))
+    return idx, LAW_CODES[law], alpha, on, off, float(policy.law.scale)

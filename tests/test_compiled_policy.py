@@ -57,3 +57,47 @@ def test_episode_start_restarts_the_history_and_batches_are_refused():
     np.testing.assert_array_equal(a, b)
     with pytest.raises(ValueError, match="one observation"):
         compiled.predict(observations[:2])
+
+
+def _residual_agent(tmp_path, law, stack=3):
+    from agents.pretrained import load_exported, write_exported
+    from hps_gym.controllers.residual import resolved_gains
+
+    rng = np.random.default_rng(2)
+    n_obs = 7  # sensors and the strut pressure
+    layers = [(rng.normal(size=(16, n_obs * stack)).astype(np.float32),
+               rng.normal(size=16).astype(np.float32)),
+              (0.3 * rng.normal(size=(1, 16)).astype(np.float32), np.zeros(1, np.float32))]
+    env_kwargs = {"observation": "sensors", "strut_pressure": True}
+    spec = {"law": law, "scale": 0.5, "gains": resolved_gains(law, {"plant": "paper"})}
+    write_exported(tmp_path / law, layers, ["relu", "identity"], "tanh",
+                   np.array([-1.0], np.float32), np.array([1.0], np.float32),
+                   (np.zeros(n_obs * stack), np.full(n_obs * stack, 4.0), 10.0, 1e-8),
+                   env_kwargs, {"residual": spec}, stack)
+    return load_exported(tmp_path / law)
+
+
+@pytest.mark.parametrize("law", ["skyhook_on_off", "groundhook_on_off", "add", "mixed_sh_add"])
+def test_compiled_residual_agent_is_the_exported_one(tmp_path, law):
+    from agents.compiled_policy import CompiledPolicy
+    from hps_gym.controllers.residual import base_actions
+
+    exported = _residual_agent(tmp_path, law)
+    observations = _episode_obs(exported)
+    compiled = CompiledPolicy(exported)
+    exported.reset()
+    got = np.array([compiled.predict(o)[0] for o in observations])
+    want = np.array([exported.predict(o)[0] for o in observations])
+    np.testing.assert_allclose(got, want, atol=1e-5)
+    # both openings of the law occur, and the correction moves the action off them
+    base = base_actions(exported.law.base, observations)
+    assert len(np.unique(base)) == 2 and np.abs(want[:, 0] - base).max() > 0.05
+
+
+def test_a_residual_law_the_kernel_does_not_have_is_named(tmp_path):
+    from agents.compiled_policy import CompiledPolicy
+
+    agent = _residual_agent(tmp_path, "add")
+    agent.residual_spec = {**agent.residual_spec, "law": "passive"}
+    with pytest.raises(ValueError, match="passive"):
+        CompiledPolicy(agent)
