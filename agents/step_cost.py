@@ -51,18 +51,20 @@ def _cartpole(n: int = 3000) -> dict[str, float]:
 
 
 def measure(names: Sequence[str] = AGENTS) -> dict[str, Any]:
-    """The record: per agent the exported and compiled step (p50, p99 [us]) and the largest
-    action difference; CartPole-v1's step; the load average at the start."""
+    """The record: per agent (a shipped name or an exported folder) the exported and
+    compiled step (p50, p99 [us]) and the largest action difference; CartPole-v1's step;
+    the load average at the start."""
     import gymnasium as gym
 
     import hps_gym  # noqa: F401 - registers the env
 
     from .compiled_policy import CompiledPolicy
-    from .pretrained import load_pretrained
+    from .pretrained import load, load_pretrained
 
     out: dict[str, Any] = {"load_1min": round(os.getloadavg()[0], 2), "agents": {}}
-    for name in names:
-        exported = load_pretrained(name)
+    for spec in names:
+        exported = load(spec) if Path(spec).is_dir() else load_pretrained(spec)
+        name = Path(spec).name if Path(spec).is_dir() else spec
         compiled = CompiledPolicy(exported)
         kw = {k: v for k, v in exported.env_kwargs.items() if k != "reward"}
         env = gym.make("HPSQuarterCar-v0", **kw, road=ROAD, duration=2.0)
@@ -94,7 +96,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python scripts/policy_step_cost.py",
                                  description="step time of shipped agents")
     ap.add_argument("--out", type=Path, default=None, help="JSON record to write")
-    ap.add_argument("--agents", default=",".join(AGENTS), help="comma-separated names")
+    ap.add_argument("--agents", default=",".join(AGENTS),
+                    help="comma-separated shipped names or exported folders (a folder's "
+                         "record is keyed by its name)")
     args = ap.parse_args(argv)
     record = measure([n for n in args.agents.split(",") if n])
     text = json.dumps(record, indent=1)

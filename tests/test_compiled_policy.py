@@ -101,3 +101,16 @@ def test_a_residual_law_the_kernel_does_not_have_is_named(tmp_path):
     agent.residual_spec = {**agent.residual_spec, "law": "passive"}
     with pytest.raises(ValueError, match="passive"):
         CompiledPolicy(agent)
+
+
+def test_step_cost_record_of_an_exported_folder(tmp_path):
+    from agents.step_cost import measure
+
+    folder = tmp_path / "mixed_sh_add"
+    _residual_agent(tmp_path, "mixed_sh_add")
+    rec = measure([str(folder)])
+    row = rec["agents"]["mixed_sh_add"]
+    assert row["steps"] == 199 and row["max_action_difference"] < 1e-5
+    for k in ("exported_us", "compiled_us"):
+        assert 0.0 < row[k]["p50"] <= row[k]["p99"]
+    assert 0.0 < rec["cartpole_step_us"]["p50"] and rec["load_1min"] >= 0.0
