@@ -151,6 +151,13 @@ def test_two_rounds_end_to_end(tmp_path):
     # a rerun into the same folder reuses the labels (no labelling process needed)
     again = run(replace(cfg, workers=1), tmp_path / "r", [])
     assert again["labels"] == summary["labels"]
+    # a run stopped after its first round picks among the rounds run, and says so
+    first = run(replace(cfg, workers=1), tmp_path / "r", [], rounds=1)
+    assert first["best_round"] == 0 and first["labels"] == summary["labels"] // 2
+    assert "stopped after 1 of the recipe's 2 rounds" in first["selection_rule"]
+    assert len((tmp_path / "r" / "curves.csv").read_text().splitlines()) == 2
+    with pytest.raises(ValueError, match=r"rounds=3 must be an integer in \[1, 2\]"):
+        run(cfg, tmp_path / "r", [], rounds=3)
     name = "test-distill-tmp"
     try:
         dest = ship(tmp_path / "r", name, summary)
@@ -346,3 +353,11 @@ def test_residual_run_exports_residual_agents_that_fit_the_teacher_minus_the_law
     assert float(np.mean((np.array(unclipped) - label) ** 2)) == pytest.approx(train_mse,
                                                                                 rel=1e-3)
     assert float(np.mean((np.array(acts) - label) ** 2)) <= train_mse * (1 + 1e-6)
+
+
+def test_distill_names_a_rounds_value_the_recipe_has_not(tmp_path, capsys):
+    from agents.distill.run import main
+
+    with pytest.raises(SystemExit):
+        main(["--config", "distill/mpc_preview", "--rounds", "9", "--out", str(tmp_path)])
+    assert "--rounds 9" in capsys.readouterr().err and not any(tmp_path.iterdir())

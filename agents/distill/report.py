@@ -256,6 +256,19 @@ def _evaluation(name: str, evaluation: Path) -> list[str]:
     return lines
 
 
+def _evaluation_of(name: str, records: Path, evaluation: Path) -> list[str]:
+    """A shipped run's rows of the committed evaluation; an unshipped one's own evaluation
+    in its records (``evaluation/``, with the command that wrote it), if it has one."""
+    if _shipped(name):
+        return _evaluation(name, evaluation)
+    own = records / "evaluation"
+    if not (own / "summary.csv").is_file():
+        return [f"`{name}` is not shipped."]
+    command = (own / "command.txt").read_text().strip()
+    return [f"`{name}` is not shipped; its own evaluation (`{command}`):", "",
+            *_evaluation(name, own)]
+
+
 def _ceiling(name: str, path: Path) -> list[str]:
     rows = csv_rows(path)
     key = f"agent:{name}"
@@ -422,9 +435,8 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
     lines += _between(runs)
     lines += _step_cost(base / "policy_step.json", runs[0][0])
     lines += ["## Evaluation (`hps-gym evaluate`)", ""]
-    for n, _, _ in runs:
-        lines += [f"### `{n}`", "", *(_evaluation(n, evaluation) if _shipped(n) else
-                                      [f"`{n}` is not shipped."]), ""]
+    for n, rec, _ in runs:
+        lines += [f"### `{n}`", "", *_evaluation_of(n, rec, evaluation), ""]
     lines += ["## Ceiling scenarios (`hps-gym ceiling --add-agents`)", ""]
     for n, _, _ in runs:
         lines += [f"### `{n}`", "", *(_ceiling(n, ceiling or _ceiling_csv()) if _shipped(n)

@@ -204,9 +204,26 @@ def _write_yaml(path: Path, data: Any) -> None:
     write_atomic(path, yaml.safe_dump(data, sort_keys=False))
 
 
-def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, Any]:
-    """Run (or resume) the DAgger rounds of a recipe into ``out``; returns the summary."""
+def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = (), rounds: int | None = None
+        ) -> dict[str, Any]:
+    """Run (or resume) the DAgger rounds of a recipe into ``out``; returns the summary.
+
+    Args:
+        cfg: The recipe.
+        out: The run folder.
+        argv: The command's arguments (``command.txt``).
+        rounds: Stop after this many of the recipe's rounds (None: all of them); the
+            summary's selection rule says that the run stopped early.
+
+    Raises:
+        ValueError: ``rounds`` outside [1, ``cfg.rounds``].
+    """
     from ..train import _versions
+
+    n_rounds = cfg.rounds if rounds is None else rounds
+    if int(n_rounds) != n_rounds or not 1 <= n_rounds <= cfg.rounds:
+        raise ValueError(f"rounds={rounds!r} must be an integer in [1, {cfg.rounds}] (the "
+                         "recipe's rounds)")
 
     out.mkdir(parents=True, exist_ok=True)
     _write_yaml(out / "config.yml", cfg.to_dict())
@@ -221,7 +238,7 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
     passive = None
     n_ep = 0
     spec = residual_spec(cfg)
-    for r in range(cfg.rounds):
+    for r in range(int(n_rounds)):
         path = out / "labels" / f"round_{r}.npz"
         if not path.is_file():
             tasks = round_tasks(cfg, r, None if folder is None else str(folder))
@@ -270,8 +287,10 @@ def run(cfg: DistillConfig, out: Path, argv: Sequence[str] = ()) -> dict[str, An
         shutil.rmtree(out / "best")
     shutil.copytree(out / f"round_{best['round']}", out / "best")
     plants = "both plants" if len(cfg.plants) > 1 else f"the {cfg.plants[0]} plant"
+    stopped = "" if n_rounds == cfg.rounds else \
+        f"; the run stopped after {n_rounds} of the recipe's {cfg.rounds} rounds"
     summary = {"selection_rule": "the round with the highest mean validation objective "
-               f"({plants}, the benchmark's validation split)",
+               f"({plants}, the benchmark's validation split){stopped}",
                "best_round": int(best["round"]), "best": best,
                "labels": int(rows[-1]["labels"]),
                "wall_time_s": rows[-1]["wall_time_s"]}
@@ -332,8 +351,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, required=True, help="run folder (resumes in it)")
     ap.add_argument("--records", type=Path, help="copy the small records into this folder")
     ap.add_argument("--ship", metavar="NAME", help="write the pick to agents/pretrained/NAME")
+    ap.add_argument("--rounds", type=int, default=None,
+                    help="stop after this many of the recipe's rounds (summary.yml says so)")
     args = ap.parse_args(argv)
-    summary = run(load_recipe(args.config), args.out, argv)
+    cfg = load_recipe(args.config)
+    if args.rounds is not None and not 1 <= args.rounds <= cfg.rounds:
+        ap.error(f"--rounds {args.rounds}: the recipe has {cfg.rounds} rounds; give 1 to "
+                 f"{cfg.rounds}")
+    summary = run(cfg, args.out, argv, args.rounds)
     if args.ship:
         _note(f"shipped {ship(args.out, args.ship, summary)}")
     if args.records:
