@@ -24,6 +24,7 @@ from hps_gym.optimal.road_prediction import AR_RIDGE
 
 from .report_studies import (
     csv_rows,
+    evaluation_lines,
     horizon_section,
     pair_lines,
     refit_section,
@@ -52,10 +53,12 @@ SENSORS_ONLY = frozenset({"distill-sensors", "distill-sensors-ar", "distill-sens
 """Runs whose student reads the sensors without road preview (taught by the MPC without
 preview). Their bar is the laws and the sensors-only agents, not the preview students:
 they are listed beside the pick between the preview recipes, outside it."""
+TWINS = {"distill-sensors-ar-paper-residual": "distill-sensors-ar-paper"}
+"""A residual run and the run of the same recipe without ``residual``: their round 0
+labels the same episodes with the teacher alone, so the two fits of round 0 are paired."""
 RECORDS = ROOT / "docs" / "agents" / "distill" / RUNS[0][1]
 EVALUATION = ROOT / "docs" / "evaluation"
 NAME = RUNS[0][0]
-FAMILIES = ("sine", "bump", "iso", "heldout", "all")
 
 
 def _ceiling_csv() -> Path:
@@ -223,50 +226,17 @@ def _teacher_pairs(records: Path) -> list[str]:
     return [*out, ""]
 
 
-def _evaluation(name: str, evaluation: Path) -> list[str]:
-    summary, comp = evaluation / "summary.csv", evaluation / "comparisons.csv"
-    key = f"agent:{name}"
-    rows = [r for r in csv_rows(summary) if r["controller"] == key and r["family"] in FAMILIES
-            ] if summary.is_file() else []
-    if not rows:
-        return [f"`{key}` has no rows in `{summary.relative_to(ROOT)}` yet."]
-    pairs = {(r["plant"], r["family"]): r for r in csv_rows(comp) if r["controller"] == key}
-    verdicts: dict[tuple[str, str], list[str]] = {}
-    for (plant, fam), c in pairs.items():
-        if fam != "all":
-            verdicts.setdefault((plant, c["verdict"]), []).append(fam)
-    lines = ["Objective (% of the passive strut's cost saved) per plant and family, and the "
-             "paired difference to the plant's validation best law (95 % interval, n road "
-             "seeds):", "",
-             "| plant | family | objective [95 % CI] | vs best law | difference [95 % CI] | n "
-             "| verdict |", "|---|---|---|---|---|---|---|"]
-    for r in rows:
-        c = pairs.get((r["plant"], r["family"]))
-        diff = (f"{c['versus']} | {float(c['difference']):+.1f} [{float(c['difference_lo']):+.1f}"
-                f", {float(c['difference_hi']):+.1f}] | {c['n']} | {c['verdict']}") if c \
-            else "n/a | n/a | | "
-        lines.append(f"| {r['plant']} | {r['family']} | {float(r['objective']):+.1f} "
-                     f"[{float(r['objective_lo']):+.1f}, {float(r['objective_hi']):+.1f}] | "
-                     f"{diff} |")
-    lines.append("")
-    for plant in sorted({p for p, _ in verdicts}, key=lambda p: p != "paper"):
-        parts = [f"{v} on {', '.join(verdicts[(plant, v)])}"
-                 for v in ("better", "not distinguishable", "worse") if (plant, v) in verdicts]
-        lines.append(f"- {plant}: against the best law, {'; '.join(parts)}.")
-    return lines
-
-
 def _evaluation_of(name: str, records: Path, evaluation: Path) -> list[str]:
     """A shipped run's rows of the committed evaluation; an unshipped one's own evaluation
     in its records (``evaluation/``, with the command that wrote it), if it has one."""
     if _shipped(name):
-        return _evaluation(name, evaluation)
+        return evaluation_lines(name, evaluation)
     own = records / "evaluation"
     if not (own / "summary.csv").is_file():
         return [f"`{name}` is not shipped."]
     command = (own / "command.txt").read_text().strip()
     return [f"`{name}` is not shipped; its own evaluation (`{command}`):", "",
-            *_evaluation(name, own)]
+            *evaluation_lines(name, own)]
 
 
 def _ceiling(name: str, path: Path) -> list[str]:
@@ -300,6 +270,24 @@ def _ceiling(name: str, path: Path) -> list[str]:
     return lines
 
 
+def _twin(name: str, records: Path) -> list[str]:
+    """A residual run's round 0 beside its twin's (the same labels, fitted directly)."""
+    folder = dict((n, f) for n, f, _ in RUNS).get(TWINS.get(name, ""))
+    path = records.parent / folder / "curves.csv" if folder else None
+    if path is None or not path.is_file():
+        return []
+    mine, theirs = csv_rows(records / "curves.csv")[0], csv_rows(path)[0]
+    if mine["labels"] != theirs["labels"] or mine["label_wall_s"] != theirs["label_wall_s"]:
+        raise ValueError(f"{name}'s round 0 is not {TWINS[name]}'s labels")
+    return [f"Round 0 fits the labels of `{TWINS[name]}`'s round 0 (the teacher alone on the "
+            "same episodes; the file was copied into this run's folder, which a rerun of the "
+            "recipe labels anew), with the same network and fit: train / held-out mse "
+            f"{float(mine['train_mse']):.4f} / {float(mine['heldout_mse']):.4f} against "
+            f"{float(theirs['train_mse']):.4f} / {float(theirs['heldout_mse']):.4f} fitted "
+            f"directly, validation objective {float(mine['val_objective']):+.2f} against "
+            f"{float(theirs['val_objective']):+.2f}.", ""]
+
+
 def _run_section(name: str, records: Path, recipe: str) -> list[str]:
     cfg = yaml.safe_load((records / "config.yml").read_text())
     summary = yaml.safe_load((records / "summary.yml").read_text())
@@ -314,7 +302,7 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
              f"Picked: round {summary['best_round']}. Labelled steps: "
              f"{int(summary['labels']):,}; wall time of the run: "
              f"{float(summary['wall_time_s']) / 60:.1f} min.", "", *_bar(records, summary["best"]),
-             *_pairs(name, records), *refit_section(records)]
+             *_twin(name, records), *_pairs(name, records), *refit_section(records)]
     if step:
         lines += [f"Step of the exported policy when it was shipped (`predict` on one "
                   f"observation, numpy, {step['n']:,} steps of the labels): p50 "

@@ -11,16 +11,53 @@ import csv
 import json
 from pathlib import Path
 
-__all__ = ["csv_rows", "horizon_section", "pair_lines", "refit_section",
+__all__ = ["csv_rows", "evaluation_lines", "horizon_section", "pair_lines", "refit_section",
            "road_model_section"]
 
 ROOT = Path(__file__).resolve().parents[2]
+FAMILIES = ("sine", "bump", "iso", "heldout", "all")
+"""The evaluation's road families, and all of them."""
 
 
 def csv_rows(path: Path) -> list[dict[str, str]]:
     """The rows of a CSV file with a header."""
     with open(path, newline="", encoding="utf-8") as fh:
         return list(csv.DictReader(fh))
+
+
+def evaluation_lines(name: str, evaluation: Path) -> list[str]:
+    """``agent:<name>``'s rows of an evaluation folder (``summary.csv``,
+    ``comparisons.csv``): objective and the paired difference to the best law."""
+    summary, comp = evaluation / "summary.csv", evaluation / "comparisons.csv"
+    key = f"agent:{name}"
+    rows = [r for r in csv_rows(summary) if r["controller"] == key and r["family"] in FAMILIES
+            ] if summary.is_file() else []
+    if not rows:
+        return [f"`{key}` has no rows in `{summary.relative_to(ROOT)}` yet."]
+    pairs = {(r["plant"], r["family"]): r for r in csv_rows(comp) if r["controller"] == key}
+    verdicts: dict[tuple[str, str], list[str]] = {}
+    for (plant, fam), c in pairs.items():
+        if fam != "all":
+            verdicts.setdefault((plant, c["verdict"]), []).append(fam)
+    lines = ["Objective (% of the passive strut's cost saved) per plant and family, and the "
+             "paired difference to the plant's validation best law (95 % interval, n road "
+             "seeds):", "",
+             "| plant | family | objective [95 % CI] | vs best law | difference [95 % CI] | n "
+             "| verdict |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        c = pairs.get((r["plant"], r["family"]))
+        diff = (f"{c['versus']} | {float(c['difference']):+.1f} [{float(c['difference_lo']):+.1f}"
+                f", {float(c['difference_hi']):+.1f}] | {c['n']} | {c['verdict']}") if c \
+            else "n/a | n/a | | "
+        lines.append(f"| {r['plant']} | {r['family']} | {float(r['objective']):+.1f} "
+                     f"[{float(r['objective_lo']):+.1f}, {float(r['objective_hi']):+.1f}] | "
+                     f"{diff} |")
+    lines.append("")
+    for plant in sorted({p for p, _ in verdicts}, key=lambda p: p != "paper"):
+        parts = [f"{v} on {', '.join(verdicts[(plant, v)])}"
+                 for v in ("better", "not distinguishable", "worse") if (plant, v) in verdicts]
+        lines.append(f"- {plant}: against the best law, {'; '.join(parts)}.")
+    return lines
 
 
 def pair_lines(path: Path) -> list[str]:
@@ -75,6 +112,12 @@ def refit_section(records: Path) -> list[str]:
                     f"{records.relative_to(ROOT)}`):", "",
                     "| plant | family | best law | law | pick | difference [95 % CI] | n |",
                     "|---|---|---|---|---|---|---|", *pair_lines(path)]
+        own = records / f"evaluation-refit-{scope}"
+        if (own / "summary.csv").is_file():
+            name = f"{records.name.replace('mpc-', 'distill-')}-refit-{scope}"
+            out += ["", f"The `{scope}` pick on the evaluation suite (not shipped; "
+                    f"`{(own / 'command.txt').read_text().strip()}`):", "",
+                    *evaluation_lines(name, own)]
     return [*out, ""]
 
 
