@@ -148,8 +148,14 @@ def horizon_section(path: Path) -> list[str]:
     from .road_model import render as table
 
     result = json.loads(path.read_text())
+    road = json.loads((path.parent / "road_model.json").read_text())["per_plant_family"]
+    h20 = result["per_plant_family"]
+    drift = max(abs(h20[k]["ar2 h20"] - road[k]["ar2 100 0.001"]) for k in h20)
     return ["## The no-preview teacher's horizon on the field plant", "",
             "The same training episodes on the field plant, the picked road model (AR(2) "
             "over 100 steps, ridge 0.001) with a horizon of 20, 40 and 80 control steps; the "
             "rule, fixed before the study, picks the highest mean (in bold). "
-            f"Command: `{result['command']}`.", "", *table(result, "teacher"), ""]
+            f"Command: `{result['command']}`. The horizon-20 row is the recipes' teacher, run "
+            "again at a later commit than the road model study: it differs from that "
+            f"study's row by at most {drift:.2f} points per family.", "",
+            *table(result, "teacher"), ""]
