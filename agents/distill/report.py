@@ -152,16 +152,22 @@ def _round_table(curves: list[dict[str, str]]) -> list[str]:
     return lines
 
 
-def _step_cost(path: Path, name: str) -> list[str]:
+def _step_cost(path: Path, heading: str = "## Step time") -> list[str]:
+    """The table of a ``policy_step.json`` (``scripts/policy_step_cost.py``), under
+    ``heading`` (empty: none)."""
     if not path.is_file():
         return []
     rec = json.loads(path.read_text())
     cp = rec["cartpole_step_us"]
-    lines = ["## Step time", "",
+    agents = ",".join(rec["agents"])
+    named = "" if path.parent.name == "distill" else f" --agents {agents}"
+    lines = [*([heading, ""] if heading else []),
              "Every `predict` on one observation of a 2 s episode, timed on its own, beside "
-             "CartPole-v1's `step` in the same run (`python scripts/policy_step_cost.py --out "
-             f"{path.relative_to(ROOT)}`; load average {rec['load_1min']} at the start; "
-             f"CartPole-v1 p50 {cp['p50']:.1f} us, p99 {cp['p99']:.1f} us). "
+             "CartPole-v1's `step` in the same run (`python scripts/policy_step_cost.py"
+             f"{named} --out {path.relative_to(ROOT)}`"
+             + (", each agent a folder of that name holding its run's pick" if named else "")
+             + f"; load average {rec['load_1min']} at "
+             f"the start; CartPole-v1 p50 {cp['p50']:.1f} us, p99 {cp['p99']:.1f} us). "
              "`CompiledPolicy` (`agents.compiled_policy`) is the same function in one numba "
              "call; the largest action difference to the exported policy is listed:", "",
              "| agent | exported p50 / p99 [us] | compiled p50 / p99 [us] | compiled p50 in "
@@ -200,9 +206,11 @@ def _pairs(name: str, records: Path) -> list[str]:
     path = records / "pairs.csv"
     if not path.is_file():
         return []
+    plants = yaml.safe_load((records / "config.yml").read_text())["plants"]
+    only = f"--plants {','.join(plants)} " if len(plants) == 1 else ""
     out = ["The same comparison paired per validation episode, with its 95 % interval "
            f"(`pairs.csv`: `python -m agents.distill.pairs --agent "
-           f"{name if _shipped(name) else '<run folder>/best'} --records "
+           f"{name if _shipped(name) else '<run folder>/best'} {only}--records "
            f"{records.relative_to(ROOT)}`; n episodes, the struts and loads of "
            "a road seed share its road, so n overstates the independent draws):", "",
            "| plant | family | best law | law | picked round | difference [95 % CI] | n |",
@@ -302,7 +310,8 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
              f"Picked: round {summary['best_round']}. Labelled steps: "
              f"{int(summary['labels']):,}; wall time of the run: "
              f"{float(summary['wall_time_s']) / 60:.1f} min.", "", *_bar(records, summary["best"]),
-             *_twin(name, records), *_pairs(name, records), *refit_section(records)]
+             *_twin(name, records), *_pairs(name, records), *refit_section(records),
+             *_step_cost(records / "policy_step.json", "")]
     if step:
         lines += [f"Step of the exported policy when it was shipped (`predict` on one "
                   f"observation, numpy, {step['n']:,} steps of the labels): p50 "
@@ -421,7 +430,7 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
     lines += road_model_section(base / "road_model.json")
     lines += horizon_section(base / "teacher_horizon_field.json")
     lines += _between(runs)
-    lines += _step_cost(base / "policy_step.json", runs[0][0])
+    lines += _step_cost(base / "policy_step.json")
     lines += ["## Evaluation (`hps-gym evaluate`)", ""]
     for n, rec, _ in runs:
         lines += [f"### `{n}`", "", *_evaluation_of(n, rec, evaluation), ""]
