@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -142,3 +143,96 @@ def test_the_agents_v3_page_states_what_the_refit_study_shows():
     assert float(pairs["bump"]["difference_hi"]) < 0
     page = (ROOT / "docs" / "agents-v3.md").read_text()
     assert "beats the DAgger pick only as a\n  paper-plant specialist" in page
+
+
+def _cell(r):
+    return (f"{float(r['difference']):+.1f} [{float(r['difference_lo']):+.1f}, "
+            f"{float(r['difference_hi']):+.1f}]")
+
+
+STUDENTS = (
+    ("`distill-sensors-ar` (both plants)", "paper", "mpc-sensors-ar/pairs.csv",
+     "mpc-sensors-ar/evaluation", "distill-sensors-ar"),
+    ("`distill-sensors-ar` (both plants)", "field", "mpc-sensors-ar/pairs.csv",
+     "mpc-sensors-ar/evaluation", "distill-sensors-ar"),
+    ("its paper refit (256x256x256)", "paper", "mpc-sensors-ar/refit_pairs_paper.csv",
+     "mpc-sensors-ar/evaluation-refit-paper", "distill-sensors-ar-refit-paper"),
+    ("`distill-sensors-ar-paper` (paper, 3x the episodes)", "paper",
+     "mpc-sensors-ar-paper/pairs.csv", "mpc-sensors-ar-paper/evaluation",
+     "distill-sensors-ar-paper"))
+"""The sensors-only students of docs/agents-v3.md's validation-against-evaluation table:
+(row name, plant, validation pairs file, evaluation folder, agent name)."""
+
+
+def _student_rows():
+    import csv
+
+    base = ROOT / "docs" / "agents" / "distill"
+    out = []
+    for name, plant, pairs, evaluation, agent in STUDENTS:
+        with open(base / pairs) as f:
+            val = {r["family"]: r for r in csv.DictReader(f) if r["plant"] == plant}
+        with open(base / evaluation / "comparisons.csv") as f:
+            ev = {r["family"]: r for r in csv.DictReader(f)
+                  if r["plant"] == plant and r["controller"] == f"agent:{agent}"}
+        out.append((f"| {name} | {plant} | {_cell(val['all'])} | {_cell(val['sine'])} | "
+                    f"{_cell(ev['all'])} | {_cell(ev['sine'])} | {_cell(ev['heldout'])} |",
+                    val, ev))
+    return out
+
+
+def test_the_agents_v3_page_states_the_students_evaluation_from_their_records():
+    """Every sensors-only student is below its law on the evaluation suite (all), though
+    none is below it on validation; the 3x-episodes specialist is the least bad, and below
+    the law on every evaluation family but bumps (which its interval does not separate)."""
+    page = (ROOT / "docs" / "agents-v3.md").read_text()
+    rows = _student_rows()
+    for line, val, ev in rows:
+        assert line in page
+        assert float(ev["all"]["difference_hi"]) < 0 < float(val["all"]["difference_hi"])
+    for _, val, ev in (r for r, s in zip(rows, STUDENTS) if s[1] == "paper"):
+        assert float(val["sine"]["difference_lo"]) > 0 > float(ev["sine"]["difference_hi"])
+    best = max(rows, key=lambda r: float(r[2]["all"]["difference"]))
+    assert best is rows[-1]
+    ev = best[2]
+    assert float(ev["bump"]["difference_lo"]) < 0 < float(ev["bump"]["difference_hi"])
+    assert all(float(ev[f]["difference_hi"]) < 0 for f in ("sine", "iso", "heldout"))
+
+
+def test_the_agents_v3_page_states_the_residual_twin_and_the_field_horizon():
+    import csv
+    import json
+
+    base = ROOT / "docs" / "agents" / "distill"
+
+    def round0(folder):
+        with open(base / folder / "curves.csv") as f:
+            return next(csv.DictReader(f))
+
+    residual, direct = round0("mpc-sensors-ar-paper-residual"), round0("mpc-sensors-ar-paper")
+    assert residual["labels"] == direct["labels"]
+    assert float(residual["heldout_mse"]) > float(direct["heldout_mse"])
+    assert float(residual["train_mse"]) > float(direct["train_mse"])
+    assert float(residual["val_objective"]) < float(direct["val_objective"])
+    study = json.loads((base / "teacher_horizon_field.json").read_text())
+    assert study["pick"] == "ar2 h80"
+    law = float(np.mean([r["law_objective"] for r in study["rows"]]))
+    mean = study["mean"]
+    page = (ROOT / "docs" / "agents-v3.md").read_text()
+    assert f"gains {mean['ar2 h80'] - mean['ar2 h20']:.1f} points" in page
+    assert f"beats the hybrid law there by\n  {mean['ar2 h80'] - law:.1f}" in page
+    summary = yaml.safe_load((base / "mpc-sensors-ar-paper" / "summary.yml").read_text())
+    assert f"{summary['labels']:,} labels" in page
+
+
+def test_the_agents_v3_page_states_the_compiled_residual_step():
+    import json
+
+    rec = json.loads((ROOT / "docs" / "agents" / "distill" / "mpc-sensors-ar-paper-residual"
+                      / "policy_step.json").read_text())
+    c = rec["agents"]["distill-sensors-ar-paper-residual"]["compiled_us"]
+    assert c["p50"] <= 20.0 < c["p99"]
+    page = (ROOT / "docs" / "agents-v3.md").read_text()
+    assert f"takes p50 {c['p50']:.1f} us, p99 {c['p99']:.1f} us there, at load " \
+           f"{rec['load_1min']}" in page
+    assert f"at p50 {rec['cartpole_step_us']['p50']:.1f} us in the same run" in page
