@@ -29,6 +29,7 @@ from .report_studies import (
     pair_lines,
     refit_section,
     road_model_section,
+    teacher_evaluation_section,
 )
 
 __all__ = ["render", "main"]
@@ -310,7 +311,8 @@ def _run_section(name: str, records: Path, recipe: str) -> list[str]:
              f"Picked: round {summary['best_round']}. Labelled steps: "
              f"{int(summary['labels']):,}; wall time of the run: "
              f"{float(summary['wall_time_s']) / 60:.1f} min.", "", *_bar(records, summary["best"]),
-             *_twin(name, records), *_pairs(name, records), *refit_section(records),
+             *_twin(name, records), *_pairs(name, records),
+             *teacher_evaluation_section(records), *refit_section(records),
              *_step_cost(records / "policy_step.json", "")]
     if step:
         lines += [f"Step of the exported policy when it was shipped (`predict` on one "

@@ -12,7 +12,7 @@ import json
 from pathlib import Path
 
 __all__ = ["csv_rows", "evaluation_lines", "horizon_section", "pair_lines", "refit_section",
-           "road_model_section"]
+           "road_model_section", "teacher_evaluation_section"]
 
 ROOT = Path(__file__).resolve().parents[2]
 FAMILIES = ("sine", "bump", "iso", "heldout", "all")
@@ -159,3 +159,24 @@ def horizon_section(path: Path) -> list[str]:
             "again at a later commit than the road model study: it differs from that "
             f"study's row by at most {drift:.2f} points per family.", "",
             *table(result, "teacher"), ""]
+
+
+def teacher_evaluation_section(records: Path) -> list[str]:
+    """The recipe's teacher on the evaluation suite (``teacher_evaluation.csv``,
+    :mod:`agents.distill.teacher_eval`), if scored."""
+    path = records / "teacher_evaluation.csv"
+    if not path.is_file():
+        return []
+    rows = csv_rows(path)
+    plants = ",".join(dict.fromkeys(r["plant"] for r in rows))
+    out = ["The teacher on the evaluation suite, against the same law, with the evaluation's "
+           "statistics (`teacher_evaluation.csv`: `python -m agents.distill.teacher_eval "
+           f"--records {records.relative_to(ROOT)} --plants {plants}`; n road seeds, `all` "
+           "stratified over the evaluation families):", "",
+           "| plant | family | best law | law | teacher | difference [95 % CI] | n | verdict |",
+           "|---|---|---|---|---|---|---|---|"]
+    out += [f"| {r['plant']} | {r['family']} | {r['law']} | {float(r['law_objective']):+.2f} | "
+            f"{float(r['teacher_objective']):+.2f} | {float(r['difference']):+.2f} "
+            f"[{float(r['difference_lo']):+.2f}, {float(r['difference_hi']):+.2f}] | {r['n']} | "
+            f"{r['verdict']} |" for r in rows]
+    return [*out, ""]
