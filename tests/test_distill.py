@@ -325,6 +325,7 @@ def test_residual_agent_with_a_history_adds_the_law_on_the_current_observation(t
 
 
 @needs_casadi
+@pytest.mark.slow
 def test_residual_run_exports_residual_agents_that_fit_the_teacher_minus_the_law(tmp_path):
     from agents.distill.run import residual_spec, run
     from agents.pretrained import ResidualExportedPolicy, load_exported
