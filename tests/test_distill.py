@@ -44,6 +44,10 @@ def test_shipped_recipe_loads():
     ({"teacher": {"solver": "osqp"}}, ["osqp", "sqp"]),
     ({"payload_fraction": 2.0}, ["payload_fraction"]),
     ({"n_sine": -2}, ["n_sine=-2"]),
+    ({"residual": {"law": "hybrid"}}, ["residual.law", "hybrid", "mixed_sh_add"]),
+    ({"residual": {"scale": 0.0}}, ["residual.scale=0.0"]),
+    ({"residual": {"lawz": "add"}}, ["lawz", "scale"]),
+    ({"residual": {}, "plants": ["paper", "field"]}, ["residual", "one plant"]),
 ])
 def test_recipe_errors_name_the_key(entry, words):
     from agents.config import ConfigError
@@ -253,21 +257,6 @@ def test_pairs_rejects_a_plant_the_recipe_has_not(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["--agent", "x", "--plants", "feild", "--records", str(tmp_path)])
     assert "'feild'" in capsys.readouterr().err
-
-
-@pytest.mark.parametrize("entry, words", [
-    ({"residual": {"law": "hybrid"}}, ["residual.law", "hybrid", "mixed_sh_add"]),
-    ({"residual": {"scale": 0.0}}, ["residual.scale=0.0"]),
-    ({"residual": {"lawz": "add"}}, ["lawz", "scale"]),
-    ({"residual": {}, "plants": ["paper", "field"]}, ["residual", "one plant"]),
-])
-def test_residual_recipe_errors_name_the_key(entry, words):
-    from agents.config import ConfigError
-
-    with pytest.raises(ConfigError) as err:
-        _recipe(**entry)
-    for w in words:
-        assert w in str(err.value)
 
 
 def test_residual_targets_are_the_teacher_minus_the_law_over_the_scale():
