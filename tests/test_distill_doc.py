@@ -236,3 +236,34 @@ def test_the_agents_v3_page_states_the_compiled_residual_step():
     assert f"takes p50 {c['p50']:.1f} us, p99 {c['p99']:.1f} us there, at load " \
            f"{rec['load_1min']}" in page
     assert f"at p50 {rec['cartpole_step_us']['p50']:.1f} us in the same run" in page
+
+
+def test_the_agents_v3_page_states_the_teachers_evaluation():
+    """The AR(2) teacher beats the law on validation but not on the evaluation suite, and
+    the best student's loss there is the imitation gap below that teacher."""
+    import csv
+
+    base = ROOT / "docs" / "agents" / "distill"
+
+    def rows(path, **match):
+        with open(base / path) as f:
+            return {r["family"]: r for r in csv.DictReader(f)
+                    if all(r[k] == v for k, v in match.items())}
+
+    a = yaml.safe_load((base / "mpc-sensors-ar" / "config.yml").read_text())["teacher"]
+    b = yaml.safe_load((base / "mpc-sensors-ar-paper" / "config.yml").read_text())["teacher"]
+    assert a == b
+    ev = rows("mpc-sensors-ar-paper/teacher_evaluation.csv", plant="paper")
+    val = rows("mpc-sensors-ar/teacher_pairs.csv", plant="paper")
+    student = rows("mpc-sensors-ar-paper/evaluation/comparisons.csv", plant="paper",
+                   controller="agent:distill-sensors-ar-paper")
+    assert float(ev["all"]["difference_lo"]) < 0 < float(ev["all"]["difference_hi"])
+    assert float(val["all"]["difference_lo"]) > 0 and float(val["sine"]["difference_lo"]) > 0
+    page = (ROOT / "docs" / "agents-v3.md").read_text()
+    text = " ".join(page.split())
+    for r, n in ((ev["all"], 15), (val["all"], 48)):
+        assert f"{_cell(r)} on" in text and f"(n = {n}" in text
+    assert f"evaluation sines it is {_cell(ev['sine'])} against {_cell(val['sine'])}" in text
+    gap = float(ev["all"]["difference"]) - float(student["all"]["difference"])
+    assert 0 < gap and f"{float(student['all']['difference']):.1f} for the best) is mostly " \
+        f"the imitation gap, {gap:.1f} points below their teacher" in text
