@@ -430,7 +430,8 @@ def render(records: Path | None = None, evaluation: Path = EVALUATION, name: str
     for n, rec, recipe in runs:
         lines += _run_section(n, rec, recipe)
     lines += road_model_section(base / "road_model.json")
-    lines += horizon_section(base / "teacher_horizon_field.json")
+    for plant in ("paper", "field"):
+        lines += horizon_section(base / f"teacher_horizon_{plant}.json")
     lines += _between(runs)
     lines += _step_cost(base / "policy_step.json")
     lines += ["## Evaluation (`hps-gym evaluate`)", ""]

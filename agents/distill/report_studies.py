@@ -142,7 +142,7 @@ def road_model_section(path: Path) -> list[str]:
 
 
 def horizon_section(path: Path) -> list[str]:
-    """The field plant's teacher over three horizons (``teacher_horizon_field.json``)."""
+    """A plant's teacher over three horizons (``teacher_horizon_<plant>.json``)."""
     if not path.is_file():
         return []
     from .road_model import render as table
@@ -151,8 +151,9 @@ def horizon_section(path: Path) -> list[str]:
     road = json.loads((path.parent / "road_model.json").read_text())["per_plant_family"]
     h20 = result["per_plant_family"]
     drift = max(abs(h20[k]["ar2 h20"] - road[k]["ar2 100 0.001"]) for k in h20)
-    return ["## The no-preview teacher's horizon on the field plant", "",
-            "The same training episodes on the field plant, the picked road model (AR(2) "
+    plant = next(iter(h20)).split()[0]
+    return [f"## The no-preview teacher's horizon on the {plant} plant", "",
+            f"The same training episodes on the {plant} plant, the picked road model (AR(2) "
             "over 100 steps, ridge 0.001) with a horizon of 20, 40 and 80 control steps; the "
             "rule, fixed before the study, picks the highest mean (in bold). "
             f"Command: `{result['command']}`. The horizon-20 row is the recipes' teacher, run "
