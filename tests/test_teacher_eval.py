@@ -62,3 +62,32 @@ def test_a_single_env_episode_returns_what_the_vector_rollout_returns():
         want = next(r["return"] for r in rows if r["case"] == s.case and r["seed"] == s.seed
                     and r["controller"] == "hybrid")
         assert total == pytest.approx(want, rel=1e-9)
+
+
+def test_sine_scenarios_change_the_amplitude_only():
+    from dataclasses import asdict
+
+    from agents.distill.teacher_eval import sine_scenarios
+    from hps_gym.analysis import main_job
+
+    want = [s for s in main_job.scenarios(seeds=2, plant="paper") if s.family == "sine"]
+    got = sine_scenarios("paper", 0.035, seeds=2)
+    assert len(got) == len(want) > 0
+    for g, w in zip(got, want):
+        assert g.road == {**w.road, "amplitude": 0.035} and w.road["amplitude"] == 0.05
+        assert g.road_name == f"{w.road_name} 0.035 m" and g.case != w.case
+        same = ("family", "axle", "load", "seed", "duration", "warmup")
+        assert {k: asdict(g)[k] for k in same} == {k: asdict(w)[k] for k in same}
+    with pytest.raises(ValueError, match="amplitude=0.0"):
+        sine_scenarios("paper", 0.0)
+
+
+@pytest.mark.parametrize("text, words", [("0.05,x", ["0.05,x", "numbers"]),
+                                         ("0.05,-1", ["[-1.0]", "positive"])])
+def test_bad_sine_amplitudes_are_named(tmp_path, capsys, text, words):
+    from agents.distill.teacher_eval import main
+
+    with pytest.raises(SystemExit):
+        main(["--records", str(tmp_path), "--sine-amplitudes", text])
+    err = capsys.readouterr().err
+    assert all(w in err for w in words)

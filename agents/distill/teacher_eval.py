@@ -14,6 +14,13 @@ read like the ``comparisons.csv`` of ``hps-gym evaluate``.
 
     python -m agents.distill.teacher_eval --records docs/agents/distill/mpc-sensors-ar-paper \\
         --plants paper                  # writes <records>/teacher_evaluation.csv
+
+``--sine-amplitudes 0.035,0.05`` instead scores the teacher on the evaluation's sine
+scenarios (frequencies, phases, seeds, struts and loads) with their amplitude replaced by
+each of the given ones, into ``<records>/teacher_sine_amplitude.csv`` (an ``amplitude``
+column before the same columns): a diagnostic of how the teacher's lead over the law
+depends on the sine's amplitude alone (the validation sines are 0.035 m, the
+evaluation's 0.05 m).
 """
 
 from __future__ import annotations
@@ -27,10 +34,13 @@ from typing import Any
 
 import yaml
 
-__all__ = ["CSV", "COLUMNS", "comparisons", "episode_rows", "main"]
+__all__ = ["AMPLITUDE_CSV", "CSV", "COLUMNS", "comparisons", "episode_rows", "main",
+           "sine_scenarios"]
 
 CSV = "teacher_evaluation.csv"
 """The file in a run's records."""
+AMPLITUDE_CSV = "teacher_sine_amplitude.csv"
+"""The file of the sine-amplitude diagnostic in a run's records."""
 COLUMNS = ("plant", "family", "law", "law_objective", "teacher_objective", "difference",
            "difference_lo", "difference_hi", "n", "verdict")
 TEACHER = "teacher"
@@ -83,6 +93,32 @@ def comparisons(rows: Sequence[Mapping[str, Any]], plant: str, law: str
     return out
 
 
+def sine_scenarios(plant: str, amplitude: float, seeds: int | None = None) -> list[Any]:
+    """The main job's sine scenarios of ``plant`` with the road amplitude ``amplitude`` [m]
+    (the road name says it); everything else as the evaluation has it."""
+    from dataclasses import replace
+
+    from hps_gym.analysis import main_job
+
+    if not amplitude > 0.0:
+        raise ValueError(f"amplitude={amplitude!r} must be positive [m]")
+    return [replace(s, road={**s.road, "amplitude": float(amplitude)},
+                    road_name=f"{s.road_name} {amplitude:g} m")
+            for s in main_job.scenarios(seeds=seeds, plant=plant) if s.family == "sine"]
+
+
+def _amplitudes(text: str) -> list[float]:
+    try:
+        out = [float(a) for a in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--sine-amplitudes {text!r}: not comma-separated "
+                                         "numbers [m]") from None
+    bad = [a for a in out if not a > 0.0]
+    if bad:
+        raise argparse.ArgumentTypeError(f"--sine-amplitudes: {bad} must be positive [m]")
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Score the teacher of a run's records on the main job's scenarios; write the CSV."""
     from hps_gym.analysis import main_job
@@ -96,6 +132,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--plants", default=None, help="comma-separated (default: the recipe's)")
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
     ap.add_argument("--seeds", type=int, default=None, help="road seeds (default: the suite's)")
+    ap.add_argument("--sine-amplitudes", type=_amplitudes, default=None, metavar="A,B",
+                    help="score the evaluation's sines at these amplitudes [m] instead")
     args = ap.parse_args(argv)
     cfg = yaml.safe_load((args.records / "config.yml").read_text())
     laws = json.loads((args.records / "laws.json").read_text())["best_law"]
@@ -105,11 +143,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         ap.error(f"--plants: {unknown} not in the records' laws.json; valid: {sorted(laws)}")
     out = []
     for plant in plants:
-        scen = main_job.scenarios(seeds=args.seeds, plant=plant)
-        rows = episode_rows(cfg["teacher"], plant, laws[plant], scen, args.workers)
-        out += comparisons(rows, plant, laws[plant])
-    write_atomic(args.records / CSV, csv_text(out, COLUMNS))
-    print(csv_text(out, COLUMNS), end="")
+        for amplitude in args.sine_amplitudes or [None]:
+            scen = main_job.scenarios(seeds=args.seeds, plant=plant) if amplitude is None \
+                else sine_scenarios(plant, amplitude, args.seeds)
+            rows = episode_rows(cfg["teacher"], plant, laws[plant], scen, args.workers)
+            out += [r if amplitude is None else {"amplitude": amplitude, **r}
+                    for r in comparisons(rows, plant, laws[plant])]
+    name, columns = (CSV, COLUMNS) if args.sine_amplitudes is None else \
+        (AMPLITUDE_CSV, ("amplitude", *COLUMNS))
+    write_atomic(args.records / name, csv_text(out, columns))
+    print(csv_text(out, columns), end="")
     return 0
 
 
