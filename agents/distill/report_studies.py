@@ -162,22 +162,40 @@ def horizon_section(path: Path) -> list[str]:
             *table(result, "teacher"), ""]
 
 
-def teacher_evaluation_section(records: Path) -> list[str]:
-    """The recipe's teacher on the evaluation suite (``teacher_evaluation.csv``,
-    :mod:`agents.distill.teacher_eval`), if scored."""
-    path = records / "teacher_evaluation.csv"
-    if not path.is_file():
-        return []
-    rows = csv_rows(path)
-    plants = ",".join(dict.fromkeys(r["plant"] for r in rows))
-    out = ["The teacher on the evaluation suite, against the same law, with the evaluation's "
-           "statistics (`teacher_evaluation.csv`: `python -m agents.distill.teacher_eval "
-           f"--records {records.relative_to(ROOT)} --plants {plants}`; n road seeds, `all` "
-           "stratified over the evaluation families):", "",
-           "| plant | family | best law | law | teacher | difference [95 % CI] | n | verdict |",
-           "|---|---|---|---|---|---|---|---|"]
-    out += [f"| {r['plant']} | {r['family']} | {r['law']} | {float(r['law_objective']):+.2f} | "
+def _teacher_row(r: dict[str, str], first: str) -> str:
+    return (f"| {first} | {r['family']} | {r['law']} | {float(r['law_objective']):+.2f} | "
             f"{float(r['teacher_objective']):+.2f} | {float(r['difference']):+.2f} "
             f"[{float(r['difference_lo']):+.2f}, {float(r['difference_hi']):+.2f}] | {r['n']} | "
-            f"{r['verdict']} |" for r in rows]
-    return [*out, ""]
+            f"{r['verdict']} |")
+
+
+def teacher_evaluation_section(records: Path) -> list[str]:
+    """The recipe's teacher on the evaluation suite (``teacher_evaluation.csv``,
+    :mod:`agents.distill.teacher_eval`) and on its sines at other amplitudes
+    (``teacher_sine_amplitude.csv``), where scored."""
+    out: list[str] = []
+    path = records / "teacher_evaluation.csv"
+    head = ["| {} | family | best law | law | teacher | difference [95 % CI] | n | verdict |",
+            "|---|---|---|---|---|---|---|---|"]
+    if path.is_file():
+        rows = csv_rows(path)
+        plants = ",".join(dict.fromkeys(r["plant"] for r in rows))
+        out += ["The teacher on the evaluation suite, against the same law, with the "
+                "evaluation's statistics (`teacher_evaluation.csv`: `python -m "
+                f"agents.distill.teacher_eval --records {records.relative_to(ROOT)} --plants "
+                f"{plants}`; n road seeds, `all` stratified over the evaluation families):", "",
+                head[0].format("plant"), head[1],
+                *(_teacher_row(r, r["plant"]) for r in rows), ""]
+    path = records / "teacher_sine_amplitude.csv"
+    if path.is_file():
+        rows = [r for r in csv_rows(path) if r["family"] == "sine"]
+        plants = ",".join(dict.fromkeys(r["plant"] for r in rows))
+        amps = ",".join(dict.fromkeys(r["amplitude"] for r in rows))
+        out += ["The same on the evaluation's sines with only their amplitude changed "
+                "(`teacher_sine_amplitude.csv`: `python -m agents.distill.teacher_eval "
+                f"--records {records.relative_to(ROOT)} --plants {plants} --sine-amplitudes "
+                f"{amps}`; the validation sines are 0.035 m, the evaluation's 0.05 m):", "",
+                head[0].format("plant, amplitude [m]"), head[1],
+                *(_teacher_row(r, f"{r['plant']}, {float(r['amplitude']):g}") for r in rows),
+                ""]
+    return out
