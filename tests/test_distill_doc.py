@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 import yaml
 
+from agents.distill.report import RUNS
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -18,8 +20,6 @@ def test_page_is_the_report_of_the_committed_records():
 
 
 def _runs():
-    from agents.distill.report import RUNS
-
     base = ROOT / "docs" / "agents" / "distill"
     return [(name, base / folder, recipe) for name, folder, recipe in RUNS
             if (base / folder / "summary.yml").is_file()]
@@ -32,18 +32,18 @@ def test_every_recipe_run_is_on_the_page():
     assert all(f"### `{name}`" in page for name in names)
 
 
-def _run(k: int):
+def _run(name: str):
     from agents.pretrained import PRETRAINED_DIR
 
-    runs = _runs()
-    if k >= len(runs):
-        pytest.skip("this recipe has no committed run")
-    if not (PRETRAINED_DIR / runs[k][0] / "agent.yml").is_file():
-        pytest.skip(f"{runs[k][0]} is not shipped")
-    return runs[k]
+    run = next((r for r in _runs() if r[0] == name), None)
+    if run is None:
+        pytest.skip(f"{name} has no committed run")
+    if not (PRETRAINED_DIR / name / "agent.yml").is_file():
+        pytest.skip(f"{name} is not shipped")
+    return run
 
 
-@pytest.mark.parametrize("run", range(5))
+@pytest.mark.parametrize("run", [name for name, _, _ in RUNS])
 def test_shipped_agent_is_the_recorded_pick(run):
     from agents import load_pretrained
 
@@ -58,7 +58,7 @@ def test_shipped_agent_is_the_recorded_pick(run):
     assert policy.env_kwargs == config["env_kwargs"]
 
 
-@pytest.mark.parametrize("run", range(5))
+@pytest.mark.parametrize("run", [name for name, _, _ in RUNS])
 def test_shipped_agent_describes_what_it_was_trained_on(run):
     """The evaluation's `knows` column and its held-out caveat read this description."""
     from agents import load_pretrained
