@@ -267,3 +267,22 @@ def test_the_agents_v3_page_states_the_teachers_evaluation():
     gap = float(ev["all"]["difference"]) - float(student["all"]["difference"])
     assert 0 < gap and f"{float(student['all']['difference']):.1f} for the best) is mostly " \
         f"the imitation gap, {gap:.1f} points below their teacher" in text
+
+
+def test_the_agents_v3_page_states_the_teachers_sine_amplitude_diagnostic():
+    """On the evaluation's sines the teacher leads the law at the validation amplitude and
+    not at the evaluation's; its 0.05 m row is its evaluation-suite sine row."""
+    import csv
+
+    base = ROOT / "docs" / "agents" / "distill" / "mpc-sensors-ar-paper"
+    with open(base / "teacher_sine_amplitude.csv") as f:
+        amp = {r["amplitude"]: r for r in csv.DictReader(f) if r["family"] == "sine"}
+    with open(base / "teacher_evaluation.csv") as f:
+        ev = next(r for r in csv.DictReader(f) if r["family"] == "sine")
+    assert {k: amp["0.05"][k] for k in ev} == ev
+    assert float(amp["0.035"]["difference_lo"]) > 0
+    assert float(amp["0.05"]["difference_lo"]) < 0 < float(amp["0.05"]["difference_hi"])
+    text = " ".join((ROOT / "docs" / "agents-v3.md").read_text().split())
+    assert f"leads the law by {_cell(amp['0.035'])} at 0.035 m and by {_cell(amp['0.05'])} " \
+        "at 0.05 m" in text
+    assert f"n = {amp['0.035']['n']} road seeds" in text
