@@ -221,6 +221,16 @@ def test_the_agents_v3_page_states_the_residual_twin_and_the_field_horizon():
     page = (ROOT / "docs" / "agents-v3.md").read_text()
     assert f"gains {mean['ar2 h80'] - mean['ar2 h20']:.1f} points" in page
     assert f"beats the hybrid law there by\n  {mean['ar2 h80'] - law:.1f}" in page
+    paper = json.loads((base / "teacher_horizon_paper.json").read_text())
+    assert paper["pick"] == "ar2 h80"
+    pm, plaw = paper["mean"], float(np.mean([r["law_objective"] for r in paper["rows"]]))
+    road = json.loads((base / "road_model.json").read_text())["per_plant_family"]
+    drift = max(abs(v["ar2 h20"] - road[k]["ar2 100 0.001"])
+                for k, v in paper["per_plant_family"].items())
+    text = " ".join(page.split())
+    assert f"horizon 80 {pm['ar2 h80'] - pm['ar2 h20']:.1f} points over horizon 20 and " \
+        f"{pm['ar2 h80'] - plaw:.1f} over Mixed SH-ADD" in text
+    assert f"differs from the road model study's by up to {drift:.1f} points" in text
     summary = yaml.safe_load((base / "mpc-sensors-ar-paper" / "summary.yml").read_text())
     assert f"{summary['labels']:,} labels" in page
 
