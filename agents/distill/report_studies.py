@@ -162,11 +162,18 @@ def horizon_section(path: Path) -> list[str]:
             *table(result, "teacher"), ""]
 
 
-def _teacher_row(r: dict[str, str], first: str) -> str:
-    return (f"| {first} | {r['family']} | {r['law']} | {float(r['law_objective']):+.2f} | "
-            f"{float(r['teacher_objective']):+.2f} | {float(r['difference']):+.2f} "
-            f"[{float(r['difference_lo']):+.2f}, {float(r['difference_hi']):+.2f}] | {r['n']} | "
-            f"{r['verdict']} |")
+def _teacher_table(rows: list[dict[str, str]], first: str, text: str) -> list[str]:
+    """``text`` and a table of teacher-minus-law rows; ``first`` names the first column
+    (``plant``, or ``plant, amplitude [m]`` for rows with an ``amplitude``)."""
+    def row(r: dict[str, str]) -> str:
+        key = r["plant"] if "amplitude" not in r else f"{r['plant']}, {float(r['amplitude']):g}"
+        return (f"| {key} | {r['family']} | {r['law']} | {float(r['law_objective']):+.2f} | "
+                f"{float(r['teacher_objective']):+.2f} | {float(r['difference']):+.2f} "
+                f"[{float(r['difference_lo']):+.2f}, {float(r['difference_hi']):+.2f}] | "
+                f"{r['n']} | {r['verdict']} |")
+
+    return [text, "", f"| {first} | family | best law | law | teacher | difference [95 % CI] "
+            "| n | verdict |", "|---|---|---|---|---|---|---|---|", *map(row, rows), ""]
 
 
 def teacher_evaluation_section(records: Path) -> list[str]:
@@ -174,28 +181,22 @@ def teacher_evaluation_section(records: Path) -> list[str]:
     :mod:`agents.distill.teacher_eval`) and on its sines at other amplitudes
     (``teacher_sine_amplitude.csv``), where scored."""
     out: list[str] = []
+    command = f"python -m agents.distill.teacher_eval --records {records.relative_to(ROOT)}"
     path = records / "teacher_evaluation.csv"
-    head = ["| {} | family | best law | law | teacher | difference [95 % CI] | n | verdict |",
-            "|---|---|---|---|---|---|---|---|"]
     if path.is_file():
         rows = csv_rows(path)
         plants = ",".join(dict.fromkeys(r["plant"] for r in rows))
-        out += ["The teacher on the evaluation suite, against the same law, with the "
-                "evaluation's statistics (`teacher_evaluation.csv`: `python -m "
-                f"agents.distill.teacher_eval --records {records.relative_to(ROOT)} --plants "
-                f"{plants}`; n road seeds, `all` stratified over the evaluation families):", "",
-                head[0].format("plant"), head[1],
-                *(_teacher_row(r, r["plant"]) for r in rows), ""]
+        out += _teacher_table(rows, "plant", (
+            "The teacher on the evaluation suite, against the same law, with the evaluation's "
+            f"statistics (`teacher_evaluation.csv`: `{command} --plants {plants}`; n road "
+            "seeds, `all` stratified over the evaluation families):"))
     path = records / "teacher_sine_amplitude.csv"
     if path.is_file():
         rows = [r for r in csv_rows(path) if r["family"] == "sine"]
         plants = ",".join(dict.fromkeys(r["plant"] for r in rows))
         amps = ",".join(dict.fromkeys(r["amplitude"] for r in rows))
-        out += ["The same on the evaluation's sines with only their amplitude changed "
-                "(`teacher_sine_amplitude.csv`: `python -m agents.distill.teacher_eval "
-                f"--records {records.relative_to(ROOT)} --plants {plants} --sine-amplitudes "
-                f"{amps}`; the validation sines are 0.035 m, the evaluation's 0.05 m):", "",
-                head[0].format("plant, amplitude [m]"), head[1],
-                *(_teacher_row(r, f"{r['plant']}, {float(r['amplitude']):g}") for r in rows),
-                ""]
+        out += _teacher_table(rows, "plant, amplitude [m]", (
+            "The same on the evaluation's sines with only their amplitude changed "
+            f"(`teacher_sine_amplitude.csv`: `{command} --plants {plants} --sine-amplitudes "
+            f"{amps}`; the validation sines are 0.035 m, the evaluation's 0.05 m):"))
     return out
