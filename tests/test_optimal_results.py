@@ -22,12 +22,13 @@ from hps_gym.optimal.scenario import make_scenario, replay_return, rollout
 
 ROOT = Path(__file__).resolve().parents[1]
 
-ACROSS_MACHINES = {"rel": 1e-9, "abs": 1e-9}
+ACROSS_MACHINES = {"rel": 1e-8, "abs": 1e-9}
 """Tolerance of a fresh run against the committed returns. These were computed on
 another machine; the compiled kernels call the C library's exp and log, whose
-CPU-dispatched variants can differ in the last bit, and over a 200-step episode of
-the stiff strut that grows to a few 1e-9 of the return (measured: 1.9e-9 on a return
-of -33). On one machine the replay is exact (``tests/test_optimal.py``)."""
+CPU-dispatched variants can differ in the last bit, and over an episode of the stiff
+strut that grows to about 1e-9 of the return (measured: 1.9e-9 on a return of -33 on one
+host; up to 1.3e-9 over the 36 committed ceiling schedules on an AMD EPYC host). On one
+machine the replay is exact (``tests/test_optimal.py``)."""
 
 needs_casadi = pytest.mark.skipif(
     importlib.util.find_spec("casadi") is None,

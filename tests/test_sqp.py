@@ -43,7 +43,13 @@ def _episode(road: dict, **mpc_kwargs):
 @needs_casadi
 @pytest.mark.parametrize("road", sorted(ROADS))
 def test_the_fast_mpc_returns_within_2_percent_of_ipopt(road):
-    ipopt, j_ipopt = _episode(ROADS[road], solver="ipopt")
+    """The reference is IPOPT converged at every step: with ``MPC_IPOPT``'s 60 iterations
+    one step of the sine stops at the limit on some hosts (measured on an AMD EPYC host:
+    return -30.00 against -28.62 converged), so the reference gets 1000 and the test
+    checks that every step converged."""
+    ipopt, j_ipopt = _episode(ROADS[road], solver="ipopt",
+                              ipopt_options={"ipopt.max_iter": 1000})
+    assert set(ipopt.statuses) <= {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
     sqp, j_sqp = _episode(ROADS[road], solver="sqp")
     assert sqp.key == "sqp_preview" and ipopt.key == "mpc_preview"
     assert abs(j_sqp - j_ipopt) <= 0.02 * abs(j_ipopt), (j_sqp, j_ipopt)
