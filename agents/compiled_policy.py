@@ -24,27 +24,35 @@ from typing import Any
 import numba
 import numpy as np
 
+from hps_gym._numba_cache import bind_caches
+from hps_gym.controllers import acceleration, hooks
+
 __all__ = ["LAW_CODES", "CompiledPolicy"]
 
 _ACT_CODES = {"identity": 0, "relu": 1, "tanh": 2}
 LAW_CODES = {"skyhook_on_off": 1, "groundhook_on_off": 2, "add": 3, "mixed_sh_add": 4}
-"""The on-off laws a compiled residual agent can add (the hard condition of each, as
-``hps_gym.controllers.hooks`` and ``hps_gym.controllers.acceleration`` state it)."""
+"""The on-off laws a compiled residual agent can add."""
+
+_skyhook_on, _groundhook_on, _add_on, _mixed_low = (
+    numba.njit(f) for f in (hooks.skyhook_on, hooks.groundhook_on, acceleration.add_on,
+                            acceleration.mixed_sh_add_low))
+"""The laws' own hard conditions (:mod:`hps_gym.controllers.hooks`,
+:mod:`hps_gym.controllers.acceleration`), compiled into the kernel."""
 
 
 @numba.njit(cache=True)
 def _law(obs, idx, code, alpha, on, off):
     v_rel, acc, v_body = np.float64(obs[idx[0]]), np.float64(obs[idx[1]]), np.float64(obs[idx[2]])
     if code == 1:
-        hard = v_body * v_rel > 0.0
+        hard = _skyhook_on(v_body, v_rel)
     elif code == 2:
-        hard = -(v_body - v_rel) * v_rel > 0.0
+        hard = _groundhook_on(v_body - v_rel, v_rel)
     elif code == 3:
-        hard = acc * v_rel > 0.0
-    elif acc * acc - alpha * alpha * v_body * v_body <= 0.0:
-        hard = v_body * v_rel > 0.0
+        hard = _add_on(acc, v_rel)
+    elif _mixed_low(acc, v_body, alpha):
+        hard = _skyhook_on(v_body, v_rel)
     else:
-        hard = acc * v_rel > 0.0
+        hard = _add_on(acc, v_rel)
     return on if hard else off
 
 
@@ -168,3 +176,6 @@ def _law_args(policy: Any) -> tuple[Any, ...] | None:
     # the law's action as ``base_actions`` gives it: float32, then float64
     on, off = (float(np.float32(base.on_action)), float(np.float32(base.off_action)))
     return idx, LAW_CODES[law], alpha, on, off, float(policy.law.scale)
+
+
+bind_caches(globals(), __name__, ("hps_gym.controllers.hooks", "hps_gym.controllers.acceleration"))

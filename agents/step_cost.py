@@ -63,8 +63,9 @@ def measure(names: Sequence[str] = AGENTS) -> dict[str, Any]:
 
     out: dict[str, Any] = {"load_1min": round(os.getloadavg()[0], 2), "agents": {}}
     for spec in names:
-        exported = load(spec) if Path(spec).is_dir() else load_pretrained(spec)
-        name = Path(spec).name if Path(spec).is_dir() else spec
+        folder = Path(spec)
+        exported, name = (load(folder), folder.name) if folder.is_dir() else \
+            (load_pretrained(spec), spec)
         compiled = CompiledPolicy(exported)
         kw = {k: v for k, v in exported.env_kwargs.items() if k != "reward"}
         env = gym.make("HPSQuarterCar-v0", **kw, road=ROAD, duration=2.0)

@@ -11,7 +11,7 @@ import numpy as np
 from hps_gym.controllers.hooks import OnOffLaw, skyhook_on
 from hps_gym.controllers.strut import Sensors
 
-__all__ = ["ADD", "MixedSHADD", "add_on", "mixed_sh_add_on"]
+__all__ = ["ADD", "MixedSHADD", "add_on", "mixed_sh_add_low", "mixed_sh_add_on"]
 
 
 def add_on(body_acc: Any, v_rel: Any) -> np.ndarray:
@@ -19,16 +19,21 @@ def add_on(body_acc: Any, v_rel: Any) -> np.ndarray:
     return np.asarray(body_acc) * np.asarray(v_rel) > 0.0
 
 
+def mixed_sh_add_low(body_acc: Any, v_body: Any, alpha: float) -> np.ndarray:
+    """Mixed SH-ADD's switch: a_b^2 - alpha^2 v_b^2 <= 0, body motion dominated by
+    frequencies below the crossover alpha [rad/s]."""
+    a = np.asarray(body_acc)
+    vb = np.asarray(v_body)
+    return a * a - alpha * alpha * vb * vb <= 0.0
+
+
 def mixed_sh_add_on(body_acc: Any, v_body: Any, v_rel: Any, alpha: float) -> np.ndarray:
     """Mixed SH-ADD condition (Savaresi & Spelta 2007).
 
-    Where a_b^2 - alpha^2 v_b^2 <= 0 (body motion dominated by frequencies below
-    the crossover alpha [rad/s]) the skyhook rule applies, elsewhere the ADD rule.
+    Where :func:`mixed_sh_add_low` holds the skyhook rule applies, elsewhere the ADD rule.
     """
-    a = np.asarray(body_acc)
-    vb = np.asarray(v_body)
-    low = a * a - alpha * alpha * vb * vb <= 0.0
-    return np.where(low, skyhook_on(vb, v_rel), add_on(a, v_rel))
+    return np.where(mixed_sh_add_low(body_acc, v_body, alpha), skyhook_on(v_body, v_rel),
+                    add_on(body_acc, v_rel))
 
 
 class ADD(OnOffLaw):
