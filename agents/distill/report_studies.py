@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+from collections.abc import Mapping
 from pathlib import Path
 
 __all__ = ["csv_rows", "evaluation_lines", "horizon_section", "pair_lines", "refit_section",
@@ -60,13 +61,17 @@ def evaluation_lines(name: str, evaluation: Path) -> list[str]:
     return lines
 
 
+def _paired_row(r: Mapping[str, str], key: str, objective: str) -> str:
+    """``| key | family | law | law's objective | objective | difference [95 % CI] | n |``."""
+    return (f"| {key} | {r['family']} | {r['law']} | {float(r['law_objective']):+.2f} | "
+            f"{float(r[objective]):+.2f} | {float(r['difference']):+.2f} "
+            f"[{float(r['difference_lo']):+.2f}, {float(r['difference_hi']):+.2f}] | {r['n']} |")
+
+
 def pair_lines(path: Path) -> list[str]:
     """The table rows of a ``pairs.csv`` or ``teacher_pairs.csv``
     (:mod:`agents.distill.pairs`)."""
-    return [f"| {r['plant']} | {r['family']} | {r['law']} | "
-            f"{float(r['law_objective']):+.2f} | {float(r['student_objective']):+.2f} | "
-            f"{float(r['difference']):+.2f} [{float(r['difference_lo']):+.2f}, "
-            f"{float(r['difference_hi']):+.2f}] | {r['n']} |" for r in csv_rows(path)]
+    return [_paired_row(r, r["plant"], "student_objective") for r in csv_rows(path)]
 
 
 def refit_section(records: Path) -> list[str]:
@@ -167,10 +172,7 @@ def _teacher_table(rows: list[dict[str, str]], first: str, text: str) -> list[st
     (``plant``, or ``plant, amplitude [m]`` for rows with an ``amplitude``)."""
     def row(r: dict[str, str]) -> str:
         key = r["plant"] if "amplitude" not in r else f"{r['plant']}, {float(r['amplitude']):g}"
-        return (f"| {key} | {r['family']} | {r['law']} | {float(r['law_objective']):+.2f} | "
-                f"{float(r['teacher_objective']):+.2f} | {float(r['difference']):+.2f} "
-                f"[{float(r['difference_lo']):+.2f}, {float(r['difference_hi']):+.2f}] | "
-                f"{r['n']} | {r['verdict']} |")
+        return f"{_paired_row(r, key, 'teacher_objective')} {r['verdict']} |"
 
     return [text, "", f"| {first} | family | best law | law | teacher | difference [95 % CI] "
             "| n | verdict |", "|---|---|---|---|---|---|---|---|", *map(row, rows), ""]
