@@ -248,11 +248,16 @@ def resolve_hyperparameters(cfg: TrainConfig, n_actions: int = 1) -> dict[str, A
 
 
 def resolve_policy_kwargs(cfg: TrainConfig) -> dict[str, Any]:
-    """Policy keywords with ``activation_fn`` mapped to its torch class."""
-    import torch.nn as nn
-
+    """Policy keywords with ``activation_fn`` mapped to its torch class (an SBX
+    algorithm's: the ``flax.linen`` function of that name)."""
     pk = copy.deepcopy(cfg.policy_kwargs)
-    if "activation_fn" in pk:
+    if "activation_fn" in pk and cfg.jax:
+        import flax.linen
+
+        pk["activation_fn"] = getattr(flax.linen, pk["activation_fn"])
+    elif "activation_fn" in pk:
+        import torch.nn as nn
+
         pk["activation_fn"] = getattr(nn, ACTIVATIONS[pk["activation_fn"]])
     if isinstance(pk.get("net_arch"), dict):
         pk["net_arch"] = dict(pk["net_arch"])
@@ -260,14 +265,19 @@ def resolve_policy_kwargs(cfg: TrainConfig) -> dict[str, Any]:
 
 
 def algo_class(cfg: TrainConfig) -> type:
-    """The SB3 algorithm class of a config (a residual config: :class:`ResidualTD3`)."""
-    import stable_baselines3
+    """The algorithm class of a config (a residual config: :class:`ResidualTD3`, or
+    :class:`~agents.residual_sbx.ResidualSbxTD3` of its ``actor_l2`` for ``sbx_td3``)."""
+    from .config.sb3_kwargs import algorithm_class
 
+    if cfg.residual and cfg.jax:
+        from .residual_sbx import residual_sbx_td3
+
+        return residual_sbx_td3(float(cfg.residual.get("actor_l2", 0.0)))
     if cfg.residual:
         from .residual import ResidualTD3
 
         return ResidualTD3
-    return getattr(stable_baselines3, cfg.algo_class_name)
+    return algorithm_class(cfg.algo)
 
 
 def build_model(cfg: TrainConfig, env: VecEnv, seed: int,

@@ -249,11 +249,29 @@ def _sequential(module: Any) -> tuple[list[tuple[np.ndarray, np.ndarray]], list[
     return layers, acts
 
 
+def _flax_actor(policy: Any) -> tuple[list[tuple[np.ndarray, np.ndarray]], list[str], str]:
+    """(layers, activations, output) of an SBX TD3 actor: ``Dense_0 .. Dense_n`` with the
+    policy's activation after each hidden one, tanh at the output."""
+    act = getattr(policy, "activation_fn", None)
+    name = getattr(act, "__name__", None)
+    if not hasattr(policy, "net_arch_pi") or name not in ("relu", "tanh", "elu"):
+        raise ValueError(f"cannot export the SBX policy {type(policy).__name__} "
+                         f"(only TD3's actor with relu, tanh or elu; activation {act!r})")
+    inner = policy.actor_state.params["params"]
+    dense = sorted((k for k in inner if k.startswith("Dense_")), key=lambda k: int(k[6:]))
+    layers = [(np.asarray(inner[k]["kernel"], dtype=np.float32).T.copy(),
+               np.asarray(inner[k]["bias"], dtype=np.float32).copy()) for k in dense]
+    acts = [name] * (len(layers) - 1) + ["identity"]
+    return layers, acts, "tanh"
+
+
 def actor_layers(model: Any) -> tuple[list[tuple[np.ndarray, np.ndarray]], list[str], str]:
-    """(layers, activations, output) of an SB3 model's deterministic actor."""
+    """(layers, activations, output) of an SB3 (or SBX TD3) model's deterministic actor."""
     from stable_baselines3.common.policies import ActorCriticPolicy
 
     policy = model.policy
+    if hasattr(policy, "actor_state"):  # SBX: flax parameters
+        return _flax_actor(policy)
     if isinstance(policy, ActorCriticPolicy):
         if getattr(policy, "use_sde", False):
             raise ValueError("gSDE policies are not exportable")

@@ -168,7 +168,7 @@ def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[
 
     Args:
         value: The section given (empty or None: no residual).
-        algo: The config's algorithm (only ``td3``).
+        algo: The config's algorithm (``td3`` or ``sbx_td3``).
         plants: The plants trained on (exactly one: the gains are per plant).
         env_kwargs: Env keywords of one variant (the plant and observation).
 
@@ -178,7 +178,7 @@ def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[
 
     Raises:
         ValueError: an unknown key, a bad value, a law that is not observation-only,
-            another algorithm than TD3, or several plants.
+            another algorithm than TD3 (SB3's or SBX's), or several plants.
     """
     from hps_gym.controllers.residual import check_base, resolved_gains
 
@@ -189,8 +189,9 @@ def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[
     unknown = sorted(set(value) - set(RESIDUAL_KEYS))
     if unknown:
         raise ValueError(f"unknown residual key(s) {unknown}; valid: {list(RESIDUAL_KEYS)}")
-    if algo != "td3":
-        raise ValueError(f"residual: algo={algo!r}; only td3 (ResidualTD3)")
+    if algo not in ("td3", "sbx_td3"):
+        raise ValueError(f"residual: algo={algo!r}; only td3 (ResidualTD3) or sbx_td3 "
+                         "(ResidualSbxTD3)")
     if len(plants) != 1:
         raise ValueError(f"residual: train on one plant (the law's gains are per plant); "
                          f"got {sorted(plants)}")

@@ -281,6 +281,8 @@ def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool 
     from .callbacks import TrainingCallback, validation_scenarios
 
     torch.set_num_threads(cfg.torch_threads)
+    if cfg.jax:
+        jax_threads(cfg.torch_threads)
     ckpt = Checkpointer(run_dir, cfg)
     wall0, best0, done0 = 0.0, -math.inf, 0
     if resume:
@@ -320,6 +322,17 @@ def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool 
         raise
     ckpt("checkpoint")
     return finish(run_dir, cfg, model, callback, argv or [])
+
+
+def jax_threads(n: int) -> None:
+    """Run XLA's CPU backend on ``n`` threads (``torch_threads``) where it starts here.
+
+    XLA reads ``XLA_FLAGS`` when jax starts, so this holds only if jax is not imported yet
+    and the variable is not set already (a flag given by the user wins).
+    """
+    if "jax" not in sys.modules and "XLA_FLAGS" not in os.environ:
+        os.environ["XLA_FLAGS"] = (f"--xla_cpu_multi_thread_eigen={str(n > 1).lower()} "
+                                   f"intra_op_parallelism_threads={n}")
 
 
 def finish(run_dir: Path, cfg: TrainConfig, model: Any, callback: Any,

@@ -49,7 +49,7 @@ if [[ " $STEPS " == *" tests "* ]]; then
     rm -rf "$WORK/tests" && git clone -q "$REPO" "$WORK/tests" && cd "$WORK/tests"
     record tests_load_before "$(load)"
     t3=$(stamp)
-    python3 -m venv .venv && .venv/bin/pip install -q --no-cache-dir -c constraints.txt -e ".[dev,plots,agents,zoo,video,optimal]" 2>&1 | quiet_pip
+    python3 -m venv .venv && .venv/bin/pip install -q --no-cache-dir -c constraints.txt -e ".[dev,plots,agents,zoo,video,optimal,sbx]" 2>&1 | quiet_pip
     t4=$(stamp)
     # the test that compares the README with this record cannot check the run that writes it
     .venv/bin/python -m pytest -n 2 -q -p no:cacheprovider \

@@ -9,19 +9,21 @@ refused with the place to set them (:data:`FORBIDDEN_HYPER`).
 
 from __future__ import annotations
 
+import importlib
 import inspect
 import math
 from collections.abc import Mapping
 from typing import Any
 
-from .schema import ALGOS, ConfigError
+from .schema import ALGO_PACKAGES, ALGOS, ConfigError
 from .values import NUMBER
 
 ACTIVATIONS: dict[str, str] = {
     "tanh": "Tanh", "relu": "ReLU", "elu": "ELU", "leaky_relu": "LeakyReLU",
     "gelu": "GELU", "silu": "SiLU",
 }
-"""Activation names accepted in ``policy_kwargs.activation_fn`` -> ``torch.nn`` class."""
+"""Activation names accepted in ``policy_kwargs.activation_fn`` -> ``torch.nn`` class
+(an SBX algorithm's network takes the ``flax.linen`` function of the same name)."""
 
 SCHEDULES = ("constant", "linear")
 """Schedules of ``learning_rate`` / ``clip_range``: ``{schedule: linear, initial: x,
@@ -178,10 +180,26 @@ def _signature(cls: type) -> list[str]:
     return [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
 
 
-def _algo_class(algo: str) -> type:
-    import stable_baselines3
+def algorithm_class(algo: str) -> type:
+    """The class of a config's algorithm: SB3's, or SBX's for the ``sbx_*`` names.
 
-    return getattr(stable_baselines3, ALGOS[algo])
+    Args:
+        algo: One of :data:`~agents.config.schema.ALGOS`.
+
+    Raises:
+        ConfigError: an SBX algorithm without the ``sbx`` extra installed.
+    """
+    package = ALGO_PACKAGES.get(algo, "stable_baselines3")
+    try:
+        module = importlib.import_module(package)
+    except ImportError as err:
+        raise ConfigError(f"algo={algo!r} needs the {package!r} package: "
+                          f"pip install -c constraints.txt -e '.[{package}]'") from err
+    return getattr(module, ALGOS[algo])
+
+
+def _algo_class(algo: str) -> type:
+    return algorithm_class(algo)
 
 
 def _policy_class(algo: str) -> type:

@@ -23,8 +23,13 @@ HALF_TRUCK_ENV_ID = "HPSHalfTruck-v0"
 ENV_IDS = (ENV_ID, HALF_TRUCK_ENV_ID)
 """Every env id a config file may be keyed by."""
 
-ALGOS: dict[str, str] = {"ppo": "PPO", "a2c": "A2C", "sac": "SAC", "td3": "TD3", "ddpg": "DDPG"}
-"""Supported algorithms: config name -> stable_baselines3 class name."""
+ALGOS: dict[str, str] = {"ppo": "PPO", "a2c": "A2C", "sac": "SAC", "td3": "TD3", "ddpg": "DDPG",
+                         "sbx_td3": "TD3"}
+"""Supported algorithms: config name -> class name in its package (:data:`ALGO_PACKAGES`)."""
+
+ALGO_PACKAGES: dict[str, str] = {"sbx_td3": "sbx"}
+"""The package of an algorithm that is not stable_baselines3's: ``sbx`` (SBX, the JAX
+implementation of SB3's algorithms; the ``sbx`` extra)."""
 
 ON_POLICY = ("ppo", "a2c")
 """The algorithms of :data:`ALGOS` that collect rollouts rather than a replay buffer."""
@@ -103,8 +108,13 @@ class TrainConfig:
 
     @property
     def algo_class_name(self) -> str:
-        """The stable_baselines3 class name of ``algo``."""
+        """The class name of ``algo`` in its package (:data:`ALGO_PACKAGES`)."""
         return ALGOS[self.algo]
+
+    @property
+    def jax(self) -> bool:
+        """Whether the algorithm is SBX's (JAX networks) rather than SB3's (torch)."""
+        return ALGO_PACKAGES.get(self.algo) == "sbx"
 
     @property
     def on_policy(self) -> bool:
