@@ -91,13 +91,14 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 # --- run folder -----------------------------------------------------------------------
 
 
-def _versions() -> dict[str, Any]:
+def _versions(jax: bool = False) -> dict[str, Any]:
+    """Python, platform and package versions (with SBX's, for an SBX algorithm), commit."""
     from importlib.metadata import PackageNotFoundError, version
 
     out: dict[str, Any] = {"python": platform.python_version(), "platform": platform.platform(),
                            "cpu_count": os.cpu_count()}
     for pkg in ("hps-gym", "stable-baselines3", "torch", "gymnasium", "numpy", "scipy",
-                "numba", "PyYAML"):
+                "numba", "PyYAML") + (("sbx-rl", "jax", "flax") if jax else ()):
         try:
             out[pkg] = version(pkg)
         except PackageNotFoundError:
@@ -125,7 +126,7 @@ def write_run_files(run_dir: Path, cfg: TrainConfig, argv: list[str]) -> None:
     _write_yaml(run_dir / "config.yml", cfg.to_file_dict())
     _write_text(run_dir / "command.txt", "hps-gym train " + shlex.join(argv) + "\n")
     _write_text(run_dir / "seed.txt", f"{cfg.seed}\n")
-    _write_yaml(run_dir / "versions.yml", _versions())
+    _write_yaml(run_dir / "versions.yml", _versions(cfg.jax))
 
 
 def default_run_dir(cfg: TrainConfig) -> Path:

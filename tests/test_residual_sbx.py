@@ -200,3 +200,16 @@ def test_tiny_training_run_starts_at_the_law_exports_and_resumes(tmp_path) -> No
     cfg.n_timesteps = 384
     again = train(cfg, tmp_path / "run", resume=True)
     assert again["num_timesteps"] == 384
+
+
+def test_update_rate_counts_the_updates_of_the_timed_steps() -> None:
+    from agents.update_rate import build, time_learn
+
+    model = build("v3/sbx_paper", sets=["n_envs=4", "hyperparameters.learning_starts=64",
+                                        "hyperparameters.batch_size=32"])
+    first = time_learn(model, 64)
+    assert first["env_steps"] == 64 and first["updates"] == 0  # all before learning_starts
+    timed = time_learn(model, 32)
+    # 8 gradient steps per step of the 4 cars: 2 updates per env step
+    assert timed["env_steps"] == 32 and timed["updates"] == 64
+    assert model._n_updates == 64 and timed["wall_s"] > 0
