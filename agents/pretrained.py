@@ -228,24 +228,51 @@ class ResidualExportedPolicy(ExportedPolicy):
 # --- export from SB3 --------------------------------------------------------------------
 
 
+def _norm_affine(m: Any) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(a, b)`` with ``m(x) = a x + b`` in eval mode, for a batch-norm layer (torch's
+    BatchNorm1d, or sb3-contrib's BatchRenorm1d of CrossQ: running statistics); else None."""
+    stats = {"BatchNorm1d": ("running_mean", "running_var", "weight", "bias"),
+             "BatchRenorm1d": ("ra_mean", "ra_var", "scale", "bias")}.get(type(m).__name__)
+    if stats is None:
+        return None
+    mean, var = (getattr(m, k).detach().cpu().double().numpy() for k in stats[:2])
+    a = 1.0 / np.sqrt(var + float(m.eps))
+    if getattr(m, "affine", True):
+        w, b = (getattr(m, k).detach().cpu().double().numpy() for k in stats[2:])
+        return a * w, b - mean * a * w
+    return a, -mean * a
+
+
 def _sequential(module: Any) -> tuple[list[tuple[np.ndarray, np.ndarray]], list[str]]:
-    """Linear layers and the activation after each, from a torch Sequential or Linear."""
+    """Linear layers and the activation after each, from a torch Sequential, a Linear or a
+    list of modules. A batch-norm layer (eval mode) is folded into the next Linear."""
     import torch.nn as nn
 
     names = {nn.Tanh: "tanh", nn.ReLU: "relu", nn.ELU: "elu", nn.LeakyReLU: "leaky_relu",
              nn.Identity: "identity"}
-    mods = list(module) if isinstance(module, nn.Sequential) else [module]
+    mods = list(module) if isinstance(module, (nn.Sequential, list)) else [module]
     layers: list[tuple[np.ndarray, np.ndarray]] = []
     acts: list[str] = []
+    pending: tuple[np.ndarray, np.ndarray] | None = None
     for m in mods:
-        if isinstance(m, nn.Linear):
-            layers.append((m.weight.detach().cpu().numpy().copy(),
-                           m.bias.detach().cpu().numpy().copy()))
+        affine = _norm_affine(m)
+        if affine is not None:
+            if pending is not None:
+                affine = (affine[0] * pending[0], affine[0] * pending[1] + affine[1])
+            pending = affine
+        elif isinstance(m, nn.Linear):
+            w = m.weight.detach().cpu().double().numpy()
+            b = m.bias.detach().cpu().double().numpy()
+            if pending is not None:
+                w, b, pending = w * pending[0][None, :], b + w @ pending[1], None
+            layers.append((w.astype(np.float32), b.astype(np.float32)))
             acts.append("identity")
-        elif type(m) in names and layers:
+        elif type(m) in names and layers and pending is None:
             acts[-1] = names[type(m)]
         else:
             raise ValueError(f"cannot export layer {m!r}")
+    if pending is not None:
+        raise ValueError("cannot export a network that ends in a batch-norm layer")
     return layers, acts
 
 
@@ -279,10 +306,9 @@ def actor_layers(model: Any) -> tuple[list[tuple[np.ndarray, np.ndarray]], list[
         head, head_acts = _sequential(policy.action_net)
         return hidden + head, acts + head_acts, "clip"
     actor = policy.actor
-    if hasattr(actor, "latent_pi"):  # SAC: latent_pi -> mu -> tanh
-        hidden, acts = _sequential(actor.latent_pi)
-        head, head_acts = _sequential(actor.mu)
-        return hidden + head, acts + head_acts, "tanh"
+    if hasattr(actor, "latent_pi"):  # SAC, CrossQ: latent_pi -> mu -> tanh
+        layers, acts = _sequential(list(actor.latent_pi) + [actor.mu])
+        return layers, acts, "tanh"
     layers, acts = _sequential(actor.mu)  # TD3 / DDPG: mu ends with Tanh
     if acts and acts[-1] == "tanh":
         acts[-1] = "identity"

@@ -1,7 +1,8 @@
-"""Gradient updates per second of the v3 residual recipe: SB3's TD3 against SBX's.
+"""Gradient updates per second of the v3 recipes: SB3's TD3, SBX's TD3 and CrossQ.
 
-Both configs are built as ``hps-gym train`` builds them: ``configs/v3/fast_paper`` (SB3
-TD3, torch) and ``configs/v3/sbx_paper`` (SBX TD3, JAX), the same env, 64-64 networks,
+The configs are built as ``hps-gym train`` builds them: ``configs/v3/fast_paper`` (SB3
+TD3, torch) and ``configs/v3/sbx_paper`` (SBX TD3, JAX), the same residual recipe, and
+``configs/v3/crossq_paper`` (sb3-contrib's CrossQ, torch): the same env, 64-64 networks,
 batch 256 and update-to-data ratio 1. Each model first runs past its ``learning_starts``
 and its first updates (SBX compiles its update there); then ``model.learn`` is timed over
 the same env steps in interleaved rounds, CartPole-v1 through ``gym.make`` timed in the
@@ -29,8 +30,9 @@ from .updates import gradient_updates
 
 __all__ = ["CONFIGS", "bench_update_rate", "build", "time_learn"]
 
-CONFIGS = ("v3/fast_paper", "v3/sbx_paper")
-"""The configs compared: SB3's TD3 and SBX's TD3 of the same recipe."""
+CONFIGS = ("v3/fast_paper", "v3/sbx_paper", "v3/crossq_paper")
+"""The configs compared: SB3's TD3 and SBX's TD3 of the same residual recipe, and
+sb3-contrib's CrossQ from scratch at the same networks and update-to-data ratio."""
 
 
 def build(config: str, seed: int = 0, sets: Sequence[str] = ()) -> Any:

@@ -1,4 +1,4 @@
-"""Gradient updates per second of the v3 residual recipe, SB3's TD3 against SBX's.
+"""Gradient updates per second of the v3 recipes: SB3's TD3, SBX's TD3 and CrossQ.
 
 Usage::
 

@@ -213,3 +213,4 @@ def test_update_rate_counts_the_updates_of_the_timed_steps() -> None:
     # 8 gradient steps per step of the 4 cars: 2 updates per env step
     assert timed["env_steps"] == 32 and timed["updates"] == 64
     assert model._n_updates == 64 and timed["wall_s"] > 0
+

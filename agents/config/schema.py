@@ -24,12 +24,13 @@ ENV_IDS = (ENV_ID, HALF_TRUCK_ENV_ID)
 """Every env id a config file may be keyed by."""
 
 ALGOS: dict[str, str] = {"ppo": "PPO", "a2c": "A2C", "sac": "SAC", "td3": "TD3", "ddpg": "DDPG",
-                         "sbx_td3": "TD3"}
+                         "crossq": "CrossQ", "sbx_td3": "TD3"}
 """Supported algorithms: config name -> class name in its package (:data:`ALGO_PACKAGES`)."""
 
-ALGO_PACKAGES: dict[str, str] = {"sbx_td3": "sbx"}
-"""The package of an algorithm that is not stable_baselines3's: ``sbx`` (SBX, the JAX
-implementation of SB3's algorithms; the ``sbx`` extra)."""
+ALGO_PACKAGES: dict[str, str] = {"crossq": "sb3_contrib", "sbx_td3": "sbx"}
+"""The package of an algorithm that is not stable_baselines3's: ``sb3_contrib`` (CrossQ:
+batch-normalised critics, no target networks) or ``sbx`` (SBX, the JAX implementation of
+SB3's algorithms; the ``sbx`` extra)."""
 
 ON_POLICY = ("ppo", "a2c")
 """The algorithms of :data:`ALGOS` that collect rollouts rather than a replay buffer."""
