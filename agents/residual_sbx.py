@@ -3,7 +3,7 @@
 The same three rules as :class:`agents.residual.ResidualTD3`, on SBX's TD3:
 
 * the actor's last dense layer (and its target's) starts at zero, so the untrained agent
-  *is* the law;
+  *is* the law (a model loaded from a file keeps its saved actor);
 * exploration before ``learning_starts`` is the policy (the law) plus the action noise,
   never uniform random corrections;
 * the first ``critic_warmup`` gradient updates train the critics only: SBX's jitted
@@ -77,7 +77,10 @@ class ResidualSbxTD3(TD3):
         super().__init__(*args, **kwargs)
 
     def _setup_model(self) -> None:
+        loaded = getattr(self, "policy", None) is not None  # SB3's load: the saved policy
         super()._setup_model()
+        if loaded:
+            return
         state = self.policy.actor_state
         params = zero_last_dense(state.params)
         self.policy.actor_state = state.replace(params=params,

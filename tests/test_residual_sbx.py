@@ -140,6 +140,21 @@ def _perturbed(model, scale: float = 0.3) -> None:
     model.policy.actor_state = state.replace(params=jax.tree_util.tree_unflatten(tree, moved))
 
 
+def test_a_saved_model_loads_with_its_trained_actor(tmp_path) -> None:
+    from agents.build import algo_class
+
+    cfg = _cfg(n_envs=4)
+    model, venv = _model(cfg)
+    _perturbed(model)
+    model.save(tmp_path / "m.zip")
+    back = algo_class(cfg).load(tmp_path / "m.zip", env=venv, device="cpu")
+    assert _same(model.policy.actor_state.params, back.policy.actor_state.params)
+    obs = venv.normalize_obs(_obs(32, seed=5))
+    a, _ = model.predict(obs, deterministic=True)
+    b, _ = back.predict(obs, deterministic=True)
+    assert np.array_equal(a, b) and np.ptp(a) > 0.05
+
+
 def test_export_is_self_contained_and_matches_sbx(tmp_path) -> None:
     from agents.pretrained import ResidualExportedPolicy, export_policy, load
     from agents.train import shipped_env_kwargs
