@@ -1,0 +1,225 @@
+"""The SBX section of docs/agents-v3.md, rendered from the committed records.
+
+Between :data:`BEGIN` and :data:`END` the page holds tables built here from
+``docs/agents/v3/``: the update-rate benchmark (``update_rate.json``), each SBX run's
+``summary.yml`` and ``curves.csv``, its paired validation comparison with the law
+(``compare_best.json``, ``scripts/residual_compare.py``) and its evaluation-suite rows
+(``evaluation/comparisons.csv``, ``hps-gym evaluate``). The pick is the selection rule's
+(the seed whose best validation objective is highest), computed here from the records.
+
+    python -m agents.v3_report --write docs/agents-v3.md   # or --check (exit 1 if stale)
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from hps_gym.bench.markdown import table
+
+__all__ = ["BEGIN", "END", "FAMILIES", "SBX_RUNS", "pick", "render", "splice"]
+
+BEGIN = "<!-- begin: SBX runs (python -m agents.v3_report --write docs/agents-v3.md) -->"
+END = "<!-- end: SBX runs -->"
+SBX_RUNS = ("sbx-paper-s0", "sbx-paper-s1", "sbx-paper-s2")
+"""The residual runs of ``configs/v3/sbx_paper`` (records under ``records/``)."""
+SCRATCH_RUNS = ("sbx-scratch-paper-s0", "sbx-scratch-paper-s1", "sbx-scratch-paper-s2")
+"""The from-scratch runs of ``configs/v3/sbx_scratch_paper``."""
+FAMILIES = ("sine", "bump", "iso", "heldout", "all")
+"""The evaluation suite's families, ``all`` last."""
+
+
+def _summary(folder: Path) -> dict[str, Any]:
+    return yaml.safe_load((folder / "summary.yml").read_text())
+
+
+def _curves(folder: Path) -> list[dict[str, float]]:
+    with open(folder / "curves.csv", newline="") as fh:
+        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+
+
+def _iv(d: dict[str, Any]) -> str:
+    return f"{d['mean']:+.2f} [{d['lo']:+.2f}, {d['hi']:+.2f}]"
+
+
+def pick(records: Path, runs: Sequence[str] = SBX_RUNS) -> str:
+    """The selection rule's run: the highest best validation objective (first on ties)."""
+    present = [r for r in runs if (records / r / "summary.yml").exists()]
+    return max(present, key=lambda r: _summary(records / r)["best"]["val_objective"])
+
+
+def _rate_table(rate: dict[str, Any]) -> list[str]:
+    rows = [(f"`{r['config']}`", r["algo"], f"{r['updates_per_s']:.0f}",
+             f"{r['env_steps_per_s']:.0f}", f"{r['update_to_data']:.2f}",
+             ", ".join(f"{u:.0f}" for u in r["rounds_updates_per_s"]))
+            for r in rate["rows"]]
+    base = rate["rows"][0]["updates_per_s"]
+    lines = table(("config", "algo", "updates/s", "env steps/s", "UTD", "rounds"), rows)
+    ratios = ", ".join(f"{r['algo']} {r['updates_per_s'] / base:.2f}x" for r in rate["rows"][1:])
+    m = rate["machine"]
+    return lines + ["", f"Against SB3's TD3 in the same run: {ratios}. Machine: {m['cpu']}, "
+                    f"{m['cores']} cores, {m['date']}; load {m['load_before']} before and "
+                    f"{rate['load_after']} after; CartPole-v1 through `gym.make` "
+                    f"{rate['cartpole_sps']:,.0f} steps/s in the same rounds "
+                    f"({rate['rounds']} rounds of {rate['steps']:,} env steps each; medians)."]
+
+
+def _run_rows(records: Path, runs: Sequence[str]) -> list[tuple[str, ...]]:
+    rows = []
+    for r in runs:
+        folder = records / r
+        if not (folder / "summary.yml").exists():
+            continue
+        s, curves = _summary(folder), _curves(folder)
+        law = curves[0]["val_objective"]
+        rows.append((r, f"{s['num_timesteps']:,}", f"{s['gradient_updates']:,}",
+                     f"{s['wall_time_s'] / 60:.1f}", f"{s['updates_per_s']:.0f}",
+                     f"{s['update_to_data']:.3f}", f"{law:+.2f}",
+                     f"{s['best']['val_objective']:+.2f} ({s['best']['timesteps']:,.0f})",
+                     f"{s['final']['val_objective']:+.2f}"))
+    return rows
+
+
+def _compare_rows(records: Path, runs: Sequence[str]) -> list[tuple[str, ...]]:
+    rows = []
+    for r in runs:
+        path = records / r / "compare_best.json"
+        if not path.exists():
+            continue
+        c = json.loads(path.read_text())
+        sel, unseen = c["selection_seeds_0_1"], c["unseen_seeds"]
+        by = unseen["by_road_type"]
+        size = c.get("residual_size")
+        rows.append((r, _iv(sel["paired_difference_over_episodes"]) +
+                     f" (n = {sel['paired_difference_over_episodes']['n']})",
+                     _iv(unseen["paired_difference_over_episodes"]) +
+                     f" (n = {unseen['paired_difference_over_episodes']['n']})",
+                     _iv(unseen["paired_difference_over_seeds"]) +
+                     f" (n = {unseen['paired_difference_over_seeds']['n']})",
+                     " / ".join(_iv(by[k]) for k in ("sine", "bump", "ISO")),
+                     f"{size['rms']:.3f} / {size['p95_abs']:.3f}" if size else "-"))
+    return rows
+
+
+def _evaluation(records: Path, run: str) -> dict[str, dict[str, str]]:
+    path = records / run / "evaluation" / "comparisons.csv"
+    if not path.exists():
+        return {}
+    with open(path, newline="") as fh:
+        return {r["family"]: r for r in csv.DictReader(fh)
+                if r["controller"].startswith("agent:")}
+
+
+def _evaluation_rows(records: Path, runs: Sequence[str], chosen: Sequence[str]
+                     ) -> list[tuple[str, ...]]:
+    rows = []
+    for r in runs:
+        ev = _evaluation(records, r)
+        if not ev:
+            continue
+        cells = [f"{float(ev[f]['difference']):+.2f} [{float(ev[f]['difference_lo']):+.2f}, "
+                 f"{float(ev[f]['difference_hi']):+.2f}] {ev[f]['verdict']}" for f in FAMILIES]
+        rows.append((r + (" (pick)" if r in chosen else ""), *cells))
+    return rows
+
+
+def _verdict(records: Path, chosen: str) -> str:
+    ev = _evaluation(records, chosen)
+    if not ev:
+        return f"The pick, {chosen}, has no evaluation-suite rows yet."
+    low = [f for f in FAMILIES[:-1] if float(ev[f]["difference_hi"]) < 0.0]
+    below_mean = [f for f in FAMILIES[:-1] if float(ev[f]["difference"]) < 0.0]
+    a = ev["all"]
+    above = float(a["difference_lo"]) > 0.0
+    relation = {"better": "better than", "worse": "worse than"}.get(
+        a["verdict"], f"{a['verdict']} from")
+    text = (f"On the evaluation suite the pick, {chosen}, is {relation} Mixed SH-ADD "
+            f"on `all` ({float(a['difference']):+.2f} [{float(a['difference_lo']):+.2f}, "
+            f"{float(a['difference_hi']):+.2f}], n = {a['n']}): its interval is "
+            f"{'above' if above else 'not above'} zero; ")
+    text += ("no family's interval lies wholly below zero" if not low else
+             "the interval lies wholly below zero on " + ", ".join(low))
+    text += ("; its mean difference is below zero on " + ", ".join(below_mean) + "."
+             if below_mean else "; its mean difference is above zero on every family.")
+    return text
+
+
+def render(records: Path) -> str:
+    """The marked section (markers included) from the records under ``records``."""
+    root = records.parent
+    configs = [(runs, pick(records, runs)) for runs in (SBX_RUNS, SCRATCH_RUNS)
+               if any((records / r / "summary.yml").exists() for r in runs)]
+    chosen = [c for _, c in configs]
+    parts = [BEGIN, "", "Update rate of the training loop (`python scripts/update_rate.py "
+             "--out docs/agents/v3/update_rate.json`):", ""]
+    rate_path = root / "update_rate.json"
+    if rate_path.exists():
+        parts += _rate_table(json.loads(rate_path.read_text()))
+    parts += ["", "Runs (validation `suite_paper`; a residual run's step 0 is the untrained "
+              "residual, i.e. the law; a from-scratch run's step 0 is its untrained actor):",
+              ""]
+    parts += table(("run", "steps", "updates", "wall [min]", "updates/s", "UTD",
+                    "step 0", "best (step)", "final"),
+                   _run_rows(records, SBX_RUNS + SCRATCH_RUNS))
+    picks = "; ".join(f"**{c}** of {', '.join(r for r in runs)}" for runs, c in configs)
+    parts += ["", f"Selection rule (per config, the highest best validation objective of its "
+              f"seeds): {picks}.", "",
+              "Paired with the law on validation (`scripts/residual_compare.py --seeds 6`; "
+              "agent - law [% points], 95 % t-interval):", ""]
+    parts += table(("selected model", "selection seeds 0-1", "unseen seeds 2-5",
+                    "unseen, over seed means", "unseen by family: sine / bump / ISO",
+                    "residual RMS / 95th pct."),
+                   _compare_rows(records, SBX_RUNS + SCRATCH_RUNS))
+    parts += ["", "On the evaluation suite (`hps-gym evaluate --plants paper --controllers "
+              "mixed_sh_add --agent <export> --no-frontier --no-plots --jobs 1`, each run's "
+              "`evaluation/`; agent - Mixed SH-ADD [% points], 95 % interval, n = 5 road "
+              "seeds per family and 15 strata on `all`):", ""]
+    parts += table(("run", *FAMILIES), _evaluation_rows(records, SBX_RUNS + SCRATCH_RUNS,
+                                                         chosen))
+    for c in chosen:
+        parts += ["", _verdict(records, c)]
+    parts += ["", END]
+    return "\n".join(parts)
+
+
+def splice(text: str, section: str) -> str:
+    """``text`` with its marked section replaced by ``section``.
+
+    Raises:
+        ValueError: the page has no marked section.
+    """
+    i, j = text.find(BEGIN), text.find(END)
+    if i < 0 or j < i:
+        raise ValueError(f"no section between {BEGIN!r} and {END!r}")
+    return text[:i] + section + text[j + len(END):]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: ``--write PAGE`` rewrites the section, ``--check PAGE`` compares."""
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--write", type=Path)
+    g.add_argument("--check", type=Path)
+    p.add_argument("--records", type=Path, default=Path("docs/agents/v3/records"))
+    args = p.parse_args(argv)
+    page = args.write or args.check
+    text = page.read_text()
+    new = splice(text, render(args.records))
+    if args.check:
+        if new != text:
+            print(f"{page}: the SBX section is stale; rerun with --write", file=sys.stderr)
+            return 1
+        return 0
+    page.write_text(new)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,102 @@
+"""docs/agents-v3.md's SBX section is the rendering of the committed records."""
+
+from __future__ import annotations
+
+import csv
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+
+from agents import v3_report
+
+ROOT = Path(__file__).resolve().parents[1]
+RECORDS = ROOT / "docs" / "agents" / "v3" / "records"
+
+
+def test_the_page_holds_the_rendered_section() -> None:
+    page = (ROOT / "docs" / "agents-v3.md").read_text()
+    section = v3_report.render(RECORDS)
+    assert section in page
+    assert v3_report.splice(page, section) == page
+
+
+def test_the_shipped_residual_agent_is_the_rules_pick() -> None:
+    chosen = v3_report.pick(RECORDS, v3_report.SBX_RUNS)
+    meta = yaml.safe_load((ROOT / "agents" / "pretrained" / "residual-paper" /
+                           "agent.yml").read_text())
+    summary = yaml.safe_load((RECORDS / chosen / "summary.yml").read_text())
+    assert meta["training"] == summary
+    assert meta["seed"] == int((RECORDS / chosen / "seed.txt").read_text())
+    assert meta["residual"]["law"] == "mixed_sh_add"
+
+
+def _copy(tmp_path: Path) -> Path:
+    records = tmp_path / "records"
+    for run in v3_report.SBX_RUNS:
+        shutil.copytree(RECORDS / run, records / run)
+    return records
+
+
+def test_pick_follows_the_best_validation_objective(tmp_path) -> None:
+    records = _copy(tmp_path)
+    last = records / v3_report.SBX_RUNS[-1] / "summary.yml"
+    s = yaml.safe_load(last.read_text())
+    s["best"]["val_objective"] = 99.0
+    last.write_text(yaml.safe_dump(s))
+    assert v3_report.pick(records, v3_report.SBX_RUNS) == v3_report.SBX_RUNS[-1]
+    assert f"**{v3_report.SBX_RUNS[-1]}**" in v3_report.render(records)
+
+
+def test_verdict_reads_the_evaluation_rows(tmp_path) -> None:
+    records = _copy(tmp_path)
+    chosen = v3_report.pick(records, v3_report.SBX_RUNS)
+    path = records / chosen / "evaluation" / "comparisons.csv"
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        if r["controller"].startswith("agent:") and r["family"] == "iso":
+            r.update(difference="-2.0", difference_lo="-3.0", difference_hi="-1.0",
+                     verdict="worse")
+        if r["controller"].startswith("agent:") and r["family"] == "all":
+            r.update(difference="-0.5", difference_lo="-1.0", difference_hi="0.1",
+                     verdict="not distinguishable")
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    text = v3_report.render(records)
+    assert f"{chosen}, is not distinguishable from Mixed SH-ADD" in text
+    assert "its interval is not above zero" in text
+    assert "wholly below zero on iso" in text
+    assert "-2.00 [-3.00, -1.00] worse" in text
+
+
+def test_splice_needs_the_markers() -> None:
+    with pytest.raises(ValueError, match="no section"):
+        v3_report.splice("a page without markers", "x")
+
+
+def _agent_rows(run: str) -> dict[str, dict[str, str]]:
+    with open(RECORDS / run / "evaluation" / "comparisons.csv", newline="") as fh:
+        return {r["family"]: r for r in csv.DictReader(fh) if r["controller"].startswith("agent:")}
+
+
+def test_the_pages_claims_about_the_sbx_runs_hold() -> None:
+    """The sentences of docs/agents-v3.md's issue list on the SBX runs."""
+    import json
+
+    for run in v3_report.SBX_RUNS:  # 'for each of the three seeds ... above zero ...'
+        ev = _agent_rows(run)
+        assert float(ev["all"]["difference_lo"]) > 0.0, run
+        assert all(float(ev[f]["difference_hi"]) >= 0.0 for f in v3_report.FAMILIES), run
+        unseen = json.loads((RECORDS / run / "compare_best.json").read_text())["unseen_seeds"]
+        iv = unseen["paired_difference_over_episodes"]
+        assert iv["lo"] <= 0.0 <= iv["hi"], run  # 'every interval contains zero'
+    chosen = v3_report.pick(RECORDS, v3_report.SBX_RUNS)
+    assert float(_agent_rows(chosen)["iso"]["difference"]) < 0.0  # 'mean on iso below zero'
+    scratch = [r for r in v3_report.SCRATCH_RUNS if (RECORDS / r / "evaluation").exists()]
+    assert scratch
+    for run in scratch:  # 'worse than the law on every family'
+        assert all(_agent_rows(run)[f]["verdict"] == "worse" for f in v3_report.FAMILIES)
