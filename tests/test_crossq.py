@@ -9,14 +9,8 @@ pytest.importorskip("stable_baselines3")
 pytest.importorskip("sb3_contrib")
 
 
-def _obs(n: int, seed: int) -> np.ndarray:
-    """Random raw observations of the sensors + pressure env (7 entries)."""
-    rng = np.random.default_rng(seed)
-    scale = np.array([0.05, 0.3, 3.0, 20.0, 1.0, 0.3, 8.0])
-    return (rng.standard_normal((n, 7)) * scale).astype(np.float32)
 
-
-def test_crossq_export_folds_the_batch_renorm_layers(tmp_path) -> None:
+def test_crossq_export_folds_the_batch_renorm_layers(tmp_path, sensor_obs) -> None:
     import torch
 
     from agents.build import build_model, make_vec_env, wrap_normalize
@@ -38,7 +32,7 @@ def test_crossq_export_folds_the_batch_renorm_layers(tmp_path) -> None:
             p.add_(0.2 * torch.randn(p.shape, generator=gen))
     agent = load(export_policy(model, venv, tmp_path / "c", shipped_env_kwargs(cfg),
                                {"name": "c"}))
-    obs = _obs(128, seed=4)
+    obs = sensor_obs(128, seed=4)
     a, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
     assert np.abs(agent.predict(obs)[0] - a).max() < 1e-5
     assert np.ptp(a) > 0.05

@@ -22,12 +22,6 @@ pytest.importorskip("torch")
 ENV = {"plant": "paper", "observation": "sensors", "strut_pressure": True}
 
 
-def _obs(n: int = 64, seed: int = 0) -> np.ndarray:
-    """Random raw observations of the sensors + pressure env (7 entries)."""
-    rng = np.random.default_rng(seed)
-    scale = np.array([0.05, 0.3, 3.0, 20.0, 1.0, 0.3, 8.0])
-    return (rng.standard_normal((n, 7)) * scale).astype(np.float32)
-
 
 def _cfg(**overrides):
     from agents.config import load_config
@@ -45,10 +39,10 @@ def test_residual_action_adds_scales_and_clips() -> None:
     assert a.shape == (3, 1) and a.dtype == np.float32
 
 
-def test_zero_residual_is_the_law_exactly() -> None:
+def test_zero_residual_is_the_law_exactly(sensor_obs) -> None:
     law = make_controller("mixed_sh_add", ENV)
     res = ResidualLaw(law, lambda o: np.zeros(len(o)), 0.5)
-    obs = _obs()
+    obs = sensor_obs()
     assert np.array_equal(res.predict(obs)[0], law.predict(obs)[0])
     assert np.array_equal(res.predict(obs[0])[0], law.predict(obs[0])[0])
 
@@ -139,7 +133,7 @@ def test_critic_warmup_holds_the_actor_still() -> None:
     assert not all(torch.equal(a, b) for a, b in zip(actor0, model.actor.parameters()))
 
 
-def test_export_is_self_contained_and_matches_torch(tmp_path) -> None:
+def test_export_is_self_contained_and_matches_torch(tmp_path, sensor_obs) -> None:
     import torch
 
     from agents.pretrained import ResidualExportedPolicy, export_policy, load
@@ -152,7 +146,7 @@ def test_export_is_self_contained_and_matches_torch(tmp_path) -> None:
     spec = {k: cfg.residual[k] for k in ("law", "scale", "gains")}
     meta = {"name": "r", "residual": spec}
     law = make_controller("mixed_sh_add", ENV)
-    obs = _obs(256, seed=1)
+    obs = sensor_obs(256, seed=1)
 
     untrained = load(export_policy(model, venv, tmp_path / "u", shipped_env_kwargs(cfg), meta))
     assert isinstance(untrained, ResidualExportedPolicy)
@@ -171,7 +165,7 @@ def test_export_is_self_contained_and_matches_torch(tmp_path) -> None:
     assert one.shape == (1,) and abs(float(one[0] - want[3, 0])) < 1e-5
 
 
-def test_tiny_training_run_starts_at_the_law_and_exports(tmp_path) -> None:
+def test_tiny_training_run_starts_at_the_law_and_exports(tmp_path, sensor_obs) -> None:
     from agents.callbacks import read_curves
     from agents.pretrained import load
     from agents.train import train
@@ -186,4 +180,4 @@ def test_tiny_training_run_starts_at_the_law_and_exports(tmp_path) -> None:
     assert summary["update_to_data"] == pytest.approx((256 - 64) / 256, abs=0.02)
     agent = load(tmp_path / "run")
     assert agent.residual_spec["law"] == "mixed_sh_add"
-    assert agent.predict(_obs(5))[0].shape == (5, 1)
+    assert agent.predict(sensor_obs(5))[0].shape == (5, 1)

@@ -18,12 +18,6 @@ import jax  # noqa: E402
 ENV = {"plant": "paper", "observation": "sensors", "strut_pressure": True}
 
 
-def _obs(n: int = 64, seed: int = 0) -> np.ndarray:
-    """Random raw observations of the sensors + pressure env (7 entries)."""
-    rng = np.random.default_rng(seed)
-    scale = np.array([0.05, 0.3, 3.0, 20.0, 1.0, 0.3, 8.0])
-    return (rng.standard_normal((n, 7)) * scale).astype(np.float32)
-
 
 def _cfg(**overrides):
     from agents.config import load_config
@@ -140,7 +134,7 @@ def _perturbed(model, scale: float = 0.3) -> None:
     model.policy.actor_state = state.replace(params=jax.tree_util.tree_unflatten(tree, moved))
 
 
-def test_a_saved_model_loads_with_its_trained_actor(tmp_path) -> None:
+def test_a_saved_model_loads_with_its_trained_actor(tmp_path, sensor_obs) -> None:
     from agents.build import algo_class
 
     cfg = _cfg(n_envs=4)
@@ -149,13 +143,13 @@ def test_a_saved_model_loads_with_its_trained_actor(tmp_path) -> None:
     model.save(tmp_path / "m.zip")
     back = algo_class(cfg).load(tmp_path / "m.zip", env=venv, device="cpu")
     assert _same(model.policy.actor_state.params, back.policy.actor_state.params)
-    obs = venv.normalize_obs(_obs(32, seed=5))
+    obs = venv.normalize_obs(sensor_obs(32, seed=5))
     a, _ = model.predict(obs, deterministic=True)
     b, _ = back.predict(obs, deterministic=True)
     assert np.array_equal(a, b) and np.ptp(a) > 0.05
 
 
-def test_export_is_self_contained_and_matches_sbx(tmp_path) -> None:
+def test_export_is_self_contained_and_matches_sbx(tmp_path, sensor_obs) -> None:
     from agents.pretrained import ResidualExportedPolicy, export_policy, load
     from agents.train import shipped_env_kwargs
 
@@ -166,7 +160,7 @@ def test_export_is_self_contained_and_matches_sbx(tmp_path) -> None:
     spec = {k: cfg.residual[k] for k in ("law", "scale", "gains")}
     meta = {"name": "r", "residual": spec}
     law = make_controller("mixed_sh_add", ENV)
-    obs = _obs(256, seed=1)
+    obs = sensor_obs(256, seed=1)
     untrained = load(export_policy(model, venv, tmp_path / "u", shipped_env_kwargs(cfg), meta))
     assert isinstance(untrained, ResidualExportedPolicy)
     assert np.array_equal(untrained.predict(obs)[0], law.predict(obs)[0])
@@ -180,7 +174,7 @@ def test_export_is_self_contained_and_matches_sbx(tmp_path) -> None:
     assert np.abs(got - law.predict(obs)[0]).max() > 0.05
 
 
-def test_plain_sbx_td3_exports_its_actor(tmp_path) -> None:
+def test_plain_sbx_td3_exports_its_actor(tmp_path, sensor_obs) -> None:
     from agents.pretrained import export_policy, load
     from agents.train import shipped_env_kwargs
 
@@ -190,13 +184,13 @@ def test_plain_sbx_td3_exports_its_actor(tmp_path) -> None:
     _perturbed(model, 0.1)
     agent = load(export_policy(model, venv, tmp_path / "p", shipped_env_kwargs(cfg),
                                {"name": "p"}))
-    obs = _obs(128, seed=2)
+    obs = sensor_obs(128, seed=2)
     a, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
     assert np.abs(agent.predict(obs)[0] - a).max() < 1e-5
     assert np.ptp(a) > 0.05
 
 
-def test_tiny_training_run_starts_at_the_law_exports_and_resumes(tmp_path) -> None:
+def test_tiny_training_run_starts_at_the_law_exports_and_resumes(tmp_path, sensor_obs) -> None:
     from agents.callbacks import read_curves
     from agents.pretrained import load
     from agents.train import train
@@ -211,7 +205,7 @@ def test_tiny_training_run_starts_at_the_law_exports_and_resumes(tmp_path) -> No
     assert summary["update_to_data"] == pytest.approx((256 - 64) / 256, abs=0.02)
     agent = load(tmp_path / "run")
     assert agent.residual_spec["law"] == "mixed_sh_add"
-    assert agent.predict(_obs(5))[0].shape == (5, 1)
+    assert agent.predict(sensor_obs(5))[0].shape == (5, 1)
     cfg.n_timesteps = 384
     again = train(cfg, tmp_path / "run", resume=True)
     assert again["num_timesteps"] == 384
