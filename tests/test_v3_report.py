@@ -100,3 +100,17 @@ def test_the_pages_claims_about_the_sbx_runs_hold() -> None:
     assert scratch
     for run in scratch:  # 'worse than the law on every family'
         assert all(_agent_rows(run)[f]["verdict"] == "worse" for f in v3_report.FAMILIES)
+
+
+def test_the_pages_step_cost_of_the_shipped_agent_is_the_record() -> None:
+    import json
+
+    rec = json.loads((ROOT / "docs" / "agents" / "v3" / "policy_step.json").read_text())
+    a = rec["agents"]["residual-paper"]
+    text = " ".join((ROOT / "docs" / "agents-v3.md").read_text().split())
+    want = (f"p50 {a['compiled_us']['p50']:.2f} us, p99 {a['compiled_us']['p99']:.2f} us, "
+            f"against CartPole-v1's step at p50 {rec['cartpole_step_us']['p50']:.2f} us in the "
+            f"same run (load {rec['load_1min']:.2f}); its numpy export takes p50 "
+            f"{a['exported_us']['p50']:.2f} us")
+    assert want in text
+    assert a["compiled_us"]["p99"] <= 20.0 and a["max_action_difference"] < 1e-6
