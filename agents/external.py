@@ -28,7 +28,8 @@ from .pretrained import FrameStack, load, load_pretrained
 __all__ = ["AgentLoadError", "SB3Agent", "load_agent", "load_sb3", "load_zoo"]
 
 ENV_ID = "HPSQuarterCar-v0"
-ALGO_PACKAGES = ("stable_baselines3", "sb3_contrib")
+ALGO_PACKAGES = ("stable_baselines3", "sb3_contrib", "sbx")
+"""Packages whose model zips load here (``sbx``: SBX's JAX algorithms, the ``sbx`` extra)."""
 
 
 class AgentLoadError(FileNotFoundError):
@@ -40,7 +41,7 @@ ACTOR_CRITIC = {"n_epochs": "PPO", None: "A2C"}
 
 
 def _algo_class(zip_path: Path) -> type:
-    """The SB3 (or sb3-contrib) algorithm class that saved ``zip_path``: the package and
+    """The SB3 (sb3-contrib, SBX) algorithm class that saved ``zip_path``: the package and
     algorithm of its policy class's module (``stable_baselines3.td3.policies`` -> TD3), and
     for the shared ``ActorCriticPolicy`` PPO when its data has ``n_epochs``, else A2C."""
     import importlib
@@ -55,7 +56,11 @@ def _algo_class(zip_path: Path) -> type:
     if len(parts) < 2 or parts[0] not in ALGO_PACKAGES:
         raise AgentLoadError(f"{zip_path}: not an SB3 model zip (policy class module "
                              f"{module!r}; expected {ALGO_PACKAGES[0]}.<algo>.policies)")
-    package = importlib.import_module(parts[0])
+    try:
+        package = importlib.import_module(parts[0])
+    except ImportError as err:
+        raise AgentLoadError(f"{zip_path}: saved by {parts[0]}, which is not installed "
+                             f"({err})") from None
     if parts[1] == "common":
         if "recurrent" in module:
             raise AgentLoadError(f"{zip_path}: a recurrent policy ({module}) keeps a state "

@@ -133,3 +133,21 @@ def test_bad_seeds_is_an_argparse_error(capsys):
     with pytest.raises(SystemExit) as exc:
         main_job.main(["--seeds", "9"])
     assert exc.value.code == 2 and "--seeds" in capsys.readouterr().err
+
+
+def test_an_sbx_model_zip_is_read_with_its_algorithm(tmp_path):
+    pytest.importorskip("sbx")
+    import gymnasium as gym
+    from sbx import TD3
+
+    import hps_gym  # noqa: F401 - registers the env
+    from agents.external import load_agent
+
+    model = TD3("MlpPolicy", gym.make(ENV_ID), policy_kwargs={"net_arch": [16, 16]}, seed=0)
+    model.save(tmp_path / "sbx_td3.zip")
+    agent = load_agent(tmp_path / "sbx_td3.zip")
+    assert type(agent.model).__name__ == "TD3" and type(agent.model).__module__.startswith("sbx")
+    obs = np.random.default_rng(0).standard_normal((4, 6)).astype(np.float32)
+    want, _ = model.predict(obs, deterministic=True)
+    got, _ = agent.predict(obs)
+    assert np.allclose(got, want, atol=1e-6)
