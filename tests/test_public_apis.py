@@ -26,6 +26,11 @@ ALLOWED = {
     ("agents/residual.py", "Call", "_sample_action"):
         "SB3's hook for algorithm subclasses: ResidualTD3 calls the parent's with "
         "learning_starts 0, so exploration is the law plus noise, never uniform corrections",
+    ("agents/residual_sbx.py", "Call", "_setup_model"):
+        "the same SB3 hook, which SBX's algorithms keep: ResidualSbxTD3 calls the parent's, "
+        "then zeroes the new actor's last layer (a loaded model keeps its saved actor)",
+    ("agents/residual_sbx.py", "Call", "_sample_action"):
+        "the same SB3 hook as ResidualTD3's, on SBX's TD3",
 }
 
 
