@@ -116,7 +116,7 @@ def check_hyper(algo: str, spec: dict[str, Any]) -> dict[str, Any]:
         if k in FORBIDDEN_HYPER:
             raise ConfigError(f"hyperparameters.{k} is not allowed here: use "
                               f"{FORBIDDEN_HYPER[k]}")
-    accepted = set(_signature(_algo_class(algo))) - set(FORBIDDEN_HYPER)
+    accepted = set(_signature(algorithm_class(algo))) - set(FORBIDDEN_HYPER)
     unknown = sorted(set(spec) - accepted)
     if unknown:
         raise ConfigError(f"unknown hyperparameters key(s) {unknown} for {ALGOS[algo]}; valid: "
@@ -187,20 +187,18 @@ def algorithm_class(algo: str) -> type:
         algo: One of :data:`~agents.config.schema.ALGOS`.
 
     Raises:
-        ConfigError: an SBX algorithm without the ``sbx`` extra installed.
+        ConfigError: the algorithm's package is not installed (the message names the
+            extra that installs it: ``sbx`` for SBX, ``agents`` for SB3 and sb3-contrib).
     """
     package = ALGO_PACKAGES.get(algo, "stable_baselines3")
     try:
         module = importlib.import_module(package)
     except ImportError as err:
+        extra = "sbx" if package == "sbx" else "agents"
         raise ConfigError(f"algo={algo!r} needs the {package!r} package: "
-                          f"pip install -c constraints.txt -e '.[{package}]'") from err
+                          f"pip install -c constraints.txt -e '.[{extra}]'") from err
     return getattr(module, ALGOS[algo])
 
 
-def _algo_class(algo: str) -> type:
-    return algorithm_class(algo)
-
-
 def _policy_class(algo: str) -> type:
-    return _algo_class(algo).policy_aliases["MlpPolicy"]
+    return algorithm_class(algo).policy_aliases["MlpPolicy"]
