@@ -20,6 +20,8 @@ output, the box being [-1, 1]).
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 from pathlib import Path
 from typing import Any
 
@@ -206,6 +208,32 @@ class ResidualExportedPolicy(ExportedPolicy):
 
         self.residual_spec = dict(residual)
         self.law = ResidualLaw.from_spec(self.residual_spec, self.env_kwargs)
+
+    def for_env(self, env: Any) -> ResidualExportedPolicy:
+        """This agent driving the car of ``env``: a law bound to the car (skyhook,
+        groundhook, hybrid: :func:`hps_gym.controllers.residual.bound_to_car`) is rebuilt
+        for that car's parameters, with its gains and scale; the network is shared, the
+        observation history is the copy's own. An on-off base: the agent itself."""
+        from hps_gym.controllers.residual import bound_to_car
+
+        if not bound_to_car(self.residual_spec["law"]):
+            return self
+        bound = copy.copy(self)
+        bound.law = self.law.for_env(env)
+        bound._stack = FrameStack(self.frame_stack) if self.frame_stack > 1 else None
+        return bound
+
+    def describe(self) -> Any:
+        """:meth:`ExportedPolicy.describe`, its ``observes`` naming the law it corrects
+        and, for a law bound to the car, what that law knows."""
+        from hps_gym.controllers.residual import bound_to_car
+
+        d = super().describe()
+        law = self.residual_spec["law"]
+        text = f"{d.observes}; a residual over {self.law.base.label}"
+        if bound_to_car(law):
+            text += " (which reads the exact plant, axle and payload)"
+        return dataclasses.replace(d, observes=text)
 
     def correction(self, observation: np.ndarray, episode_start: Any = None) -> np.ndarray:
         """The network's correction in [-1, 1] (before ``scale``), (1,) or (n, 1); with

@@ -177,8 +177,8 @@ def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[
         plant's tuned file, then the section's ``gains``), or ``{}``.
 
     Raises:
-        ValueError: an unknown key, a bad value, a law that is not observation-only,
-            another algorithm than TD3 (SB3's or SBX's), or several plants.
+        ValueError: an unknown key, a bad value, an unknown law, another algorithm than
+            TD3 (SB3's or SBX's), or several plants.
     """
     from hps_gym.controllers.residual import check_base, resolved_gains
 

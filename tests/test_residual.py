@@ -20,6 +20,7 @@ pytest.importorskip("stable_baselines3")
 pytest.importorskip("torch")
 
 ENV = {"plant": "paper", "observation": "sensors", "strut_pressure": True}
+FIELD = {**ENV, "plant": "field"}
 
 
 
@@ -47,10 +48,28 @@ def test_zero_residual_is_the_law_exactly(sensor_obs) -> None:
     assert np.array_equal(res.predict(obs[0])[0], law.predict(obs[0])[0])
 
 
-def test_base_must_depend_on_the_observation_only() -> None:
+def test_base_is_any_classical_law_and_names_the_valid_ones() -> None:
     check_base("mixed_sh_add")
-    with pytest.raises(ValueError, match="hybrid"):
-        check_base("hybrid")
+    check_base("hybrid")
+    with pytest.raises(ValueError, match="'hybird'.*'hybrid'"):
+        check_base("hybird")
+    with pytest.raises(ValueError, match="best_passive"):
+        check_base("best_passive")
+
+
+def test_a_law_bound_to_the_car_is_rebuilt_for_each_env(sensor_obs) -> None:
+    spec = {"law": "hybrid", "scale": 0.5, "gains": resolved_gains("hybrid", FIELD)}
+    law = ResidualLaw.from_spec(spec, FIELD)
+    obs = sensor_obs()
+    for case in ({"axle": "rear", "load": "empty"}, {"axle": "front", "load": "full"}):
+        env = {**FIELD, **case}
+        bound = law.for_env(env)
+        assert bound.spec == law.spec and bound.scale == law.scale
+        assert np.array_equal(bound.predict(obs)[0], make_controller("hybrid", env).predict(obs)[0])
+    rear = law.for_env({**FIELD, "axle": "rear", "load": "empty"})
+    assert not np.array_equal(rear.predict(obs)[0], law.predict(obs)[0])
+    on_off = ResidualLaw.from_spec({"law": "mixed_sh_add", "scale": 0.5}, ENV)
+    assert on_off.for_env({**ENV, "axle": "rear"}) is on_off
 
 
 def test_resolved_gains_are_the_plants_tuned_file() -> None:
@@ -71,8 +90,10 @@ def test_config_resolves_the_law_and_one_plant() -> None:
     assert cfg.residual["law"] == "mixed_sh_add"
     assert cfg.residual["gains"] == resolved_gains("mixed_sh_add", ENV)
     assert {v["plant"] for v in cfg.env_variants} == {"paper"} and len(cfg.env_variants) == 4
-    with pytest.raises(ConfigError, match="hybrid"):
-        _cfg(**{"residual.law": "hybrid"})
+    with pytest.raises(ConfigError, match="'hybird'"):
+        _cfg(**{"residual.law": "hybird"})
+    field = _cfg(benchmark_env="field", **{"residual.law": "hybrid"})
+    assert field.residual["gains"] == resolved_gains("hybrid", FIELD)
     with pytest.raises(ConfigError, match="one plant"):
         _cfg(benchmark_env="true")
     from agents.residual import check_residual
@@ -163,6 +184,37 @@ def test_export_is_self_contained_and_matches_torch(tmp_path, sensor_obs) -> Non
     assert np.abs(got - law.predict(obs)[0]).max() > 0.05  # it really corrects
     one = agent.predict(obs[3])[0]
     assert one.shape == (1,) and abs(float(one[0] - want[3, 0])) < 1e-5
+
+
+def test_a_residual_over_a_law_bound_to_the_car_runs_each_cars_law(tmp_path,
+                                                                    sensor_obs) -> None:
+    """Training: each variant's env runs the law of its own car; the export, bound to an
+    env by the evaluation (``policy_from(...).make(env)``), is that env's law."""
+    from agents.pretrained import export_policy, load
+    from agents.train import shipped_env_kwargs
+    from hps_gym.analysis.candidates import policy_from
+
+    cfg = _cfg(n_envs=4, benchmark_env="field", **{"residual.law": "hybrid"})
+    model, venv = _model(cfg)
+    parts = venv.venv.venv.venvs  # VecNormalize(VecMonitor(ConcatVecEnv(variants)))
+    assert len(parts) == len(cfg.env_variants) == 4
+    models = [p.law.base.model for p in parts]
+    assert len({m.c_body for m in models}) == 4
+    for model_k, variant in zip(models, cfg.env_variants):
+        assert model_k == make_controller("hybrid", {**FIELD, **variant}).model
+    spec = {k: cfg.residual[k] for k in ("law", "scale", "gains")}
+    agent = load(export_policy(model, venv, tmp_path / "u", shipped_env_kwargs(cfg),
+                               {"name": "r", "residual": spec}))
+    obs = sensor_obs(64, seed=2)
+    pol = policy_from(agent, "r")
+    assert "Hybrid SH-GH (which reads the exact plant, axle and payload)" in pol.knows
+    for variant in cfg.env_variants:
+        env = {**FIELD, **variant}
+        bound = pol.make(env)
+        assert np.array_equal(bound.predict(obs)[0], make_controller("hybrid", env).predict(obs)[0])
+    rear = {**FIELD, "axle": "rear", "load": "empty"}
+    assert not np.array_equal(pol.make(rear).predict(obs)[0],
+                              pol.make({**FIELD, "axle": "front", "load": "full"}).predict(obs)[0])
 
 
 def test_tiny_training_run_starts_at_the_law_and_exports(tmp_path, sensor_obs) -> None:

@@ -196,12 +196,11 @@ def _check(c: DistillConfig) -> None:
 
 
 def _check_residual(r: ResidualConfig, plants: tuple[str, ...]) -> None:
-    from hps_gym.controllers.residual import check_base
+    from hps_gym.controllers.residual import OBSERVATION_ONLY_LAWS
 
-    try:
-        check_base(r.law)
-    except ValueError as exc:
-        raise ConfigError(f"residual.law: {exc}") from None
+    if r.law not in OBSERVATION_ONLY_LAWS:  # the labels are fitted with one law per plant
+        raise ConfigError(f"residual.law={r.law!r} is not one of {list(OBSERVATION_ONLY_LAWS)} "
+                          "(a distilled residual's law commands from the observation alone)")
     if not r.scale > 0.0:
         raise ConfigError(f"residual.scale={r.scale!r} must be positive")
     if len(plants) != 1:

@@ -7,6 +7,10 @@
   rl-baselines3-zoo log folder): the agent loaders registered as entry points
   (:mod:`hps_gym.plugins`; this repository's agents package registers one), in turn.
 
+A candidate with a ``for_env(env)`` method is bound to each env it drives (``make``
+calls it once per vector env), as a classical law is built for each env: a residual agent
+over a law that reads the car's parameters uses it.
+
 What a candidate observes (the env keywords ``observation``, ``preview``,
 ``strut_pressure``) is read from the candidate (its ``env_kwargs``, from its files) or
 must be given (``env_kwargs=``); it is never guessed. A candidate that cannot be loaded
@@ -118,8 +122,16 @@ def policy_from(obj: Any, name: str | None = None,
     knows, payloads = _knows(obj, kwargs)
     label = str(name or getattr(obj, "name", None) or type(obj).__name__)
     observes = {k: v for k, v in kwargs.items() if k in OBSERVATION_KEYS}
-    return Policy(f"agent:{label}", f"agent {label}", lambda env, o=agent: _fresh(o),
+    return Policy(f"agent:{label}", f"agent {label}", lambda env, o=agent: _fresh(_bound(o, env)),
                   env_kwargs=observes, knows=knows, kind="agent", trained_payloads=payloads)
+
+
+def _bound(policy: Any, env: Any) -> Any:
+    """The policy for the cars of ``env``: its ``for_env(env)`` when it has one (an agent
+    whose base law reads the car's parameters, as a law built for that env does), else the
+    policy itself."""
+    for_env = getattr(policy, "for_env", None)
+    return for_env(env) if callable(for_env) else policy
 
 
 def _import(spec: str) -> Any:

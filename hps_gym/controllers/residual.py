@@ -10,11 +10,14 @@ its envs with :func:`residual_action`, and the exported numpy agents
 (``agents.pretrained``) combine their network with the law through
 :class:`ResidualLaw`.
 
-Only laws whose command depends on the observation alone can be the base of a shipped
-residual agent: the on-off laws (:data:`OBSERVATION_ONLY_LAWS`). The continuous laws
-(skyhook, groundhook, hybrid) scale their force by the car's exact mass and gas
-stiffness, which an agent serving several axles and payloads does not get
-(:func:`check_base`).
+Any classical law can be the base. The on-off laws (:data:`OBSERVATION_ONLY_LAWS`)
+command from the observation alone, the same for every axle, payload and tire of a
+plant, so one residual agent over such a law serves every car as it is. The continuous
+laws (skyhook, groundhook, hybrid) scale their force by the car's exact mass and gas
+stiffness and invert the car's own orifice law, as they do when they run alone: a
+residual over one of them is *bound* to the car it drives (:meth:`ResidualLaw.for_env`
+builds its law for that car, with the same gains and scale), and it knows what that law
+knows (:func:`bound_to_car`).
 
 >>> import numpy as np
 >>> law = ResidualLaw.from_spec({"law": "mixed_sh_add", "scale": 0.5,
@@ -35,8 +38,8 @@ import numpy as np
 from hps_gym.controllers.base import Controller
 from hps_gym.controllers.registry import make_controller
 
-__all__ = ["OBSERVATION_ONLY_LAWS", "ResidualLaw", "base_actions", "check_base",
-           "residual_action", "resolved_gains"]
+__all__ = ["OBSERVATION_ONLY_LAWS", "ResidualLaw", "base_actions", "bound_to_car",
+           "check_base", "residual_action", "resolved_gains"]
 
 OBSERVATION_ONLY_LAWS: tuple[str, ...] = (
     "passive", "skyhook_on_off", "groundhook_on_off", "add", "mixed_sh_add")
@@ -45,17 +48,23 @@ payload and tire of a plant): they can be the base of a residual agent that serv
 several cars. The continuous laws scale by each car's mass and stiffness."""
 
 
+def bound_to_car(law: str) -> bool:
+    """True if ``law`` reads the car's parameters (mass, gas stiffness, orifice law): a
+    residual over it is built for each car it drives (:meth:`ResidualLaw.for_env`)."""
+    return law not in OBSERVATION_ONLY_LAWS
+
+
 def check_base(law: str) -> None:
-    """Raise ``ValueError`` unless ``law`` can be the base of a residual policy.
+    """Raise ``ValueError`` unless ``law`` is a classical law a residual can correct.
 
     Args:
         law: A controller key (:data:`hps_gym.controllers.CONTROLLERS`).
     """
-    if law not in OBSERVATION_ONLY_LAWS:
-        raise ValueError(f"residual base law {law!r} is not one of "
-                         f"{list(OBSERVATION_ONLY_LAWS)} (laws whose command depends on the "
-                         "observation alone; the continuous laws need each car's exact "
-                         "mass and gas stiffness)")
+    from hps_gym.controllers import CONTROLLERS
+
+    laws = [k for k in CONTROLLERS if k != "best_passive"]
+    if law not in laws:
+        raise ValueError(f"residual base law {law!r} is not one of {laws}")
 
 
 def resolved_gains(law: str, env: Any = None,
@@ -113,6 +122,9 @@ class ResidualLaw:
         self.base = base
         self.residual = residual
         self.scale = float(scale)
+        self.spec: dict[str, Any] | None = None
+        """``{law, scale, gains}`` when built by :meth:`from_spec` (what :meth:`for_env`
+        rebuilds from)."""
 
     @classmethod
     def from_spec(cls, spec: Mapping[str, Any], env: Any,
@@ -120,11 +132,22 @@ class ResidualLaw:
         """Build from a plain spec ``{law, scale, gains}`` for an env (keywords).
 
         Raises:
-            ValueError: a base law that is not observation-only (:func:`check_base`).
+            ValueError: an unknown base law (:func:`check_base`).
         """
         check_base(str(spec["law"]))
         base = make_controller(str(spec["law"]), env, **dict(spec.get("gains") or {}))
-        return cls(base, residual, float(spec["scale"]))
+        law = cls(base, residual, float(spec["scale"]))
+        law.spec = {"law": str(spec["law"]), "scale": float(spec["scale"]),
+                    "gains": dict(spec.get("gains") or {})}
+        return law
+
+    def for_env(self, env: Any) -> ResidualLaw:
+        """The same law, gains, scale and correction, built for the car of ``env`` (an env,
+        vector env, EnvConfig or env keywords): a law bound to the car reads that car's
+        parameters (:func:`bound_to_car`); an on-off law is returned as it is."""
+        if self.spec is None or not bound_to_car(self.spec["law"]):
+            return self
+        return ResidualLaw.from_spec(self.spec, env, self.residual)
 
     def corrections(self, obs: np.ndarray) -> np.ndarray:
         """The correction (N,) in [-1, 1] (zeros without a residual)."""
