@@ -269,7 +269,9 @@ class TrainingCallback(BaseCallback):
         self.passive: dict[str, np.ndarray] | None = None
         self.residual: Any = None
         """A residual run's law (:class:`hps_gym.controllers.residual.ResidualLaw`): the
-        validation acts with ``clip(law(obs) + scale * policy(obs))``."""
+        validation acts with ``clip(law(obs) + scale * policy(obs))``, the law of each
+        scenario's car (:class:`agents.residual.ScenarioLaws`)."""
+        self._laws: Any = None
         self._stack: Any = None
         self._t0 = 0.0
         self._last_eval = 0
@@ -320,10 +322,11 @@ class TrainingCallback(BaseCallback):
             obs = venv.normalize_obs(obs)
         action, _ = self.model.predict(obs, deterministic=self.deterministic)
         if self.residual is not None:
-            from hps_gym.controllers.residual import base_actions, residual_action
+            if self._laws is None:
+                from .residual import ScenarioLaws
 
-            return residual_action(base_actions(self.residual.base, raw), action,
-                                   self.residual.scale)
+                self._laws = ScenarioLaws(self.residual, self.scenarios)
+            return self._laws.actions(raw, action)
         return action
 
     def evaluate(self) -> dict[str, float]:

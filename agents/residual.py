@@ -31,7 +31,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
 from hps_gym.controllers.residual import ResidualLaw, base_actions, residual_action
 
-__all__ = ["RESIDUAL_KEYS", "ResidualTD3", "ResidualVecEnv", "zero_last_layer"]
+__all__ = ["RESIDUAL_KEYS", "ResidualTD3", "ResidualVecEnv", "ScenarioLaws", "zero_last_layer"]
 
 RESIDUAL_KEYS = ("law", "scale", "critic_warmup", "gains", "actor_l2", "actor_lr_factor")
 """Keys of a config's ``residual`` section."""
@@ -218,6 +218,45 @@ def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[
         raise ValueError(f"residual.gains={gains!r} must be a mapping")
     return {"law": law, "scale": float(scale), "critic_warmup": int(warm), **extra,
             "gains": resolved_gains(law, dict(env_kwargs), gains)}
+
+
+class ScenarioLaws:
+    """A residual law on a batch whose rows are different cars (one per scenario).
+
+    A law bound to the car (:func:`hps_gym.controllers.residual.bound_to_car`) is built
+    once per distinct car of ``scenarios`` (:meth:`ResidualLaw.for_env`); each row's
+    base action is its own car's law. An on-off law acts on the whole batch at once.
+
+    Args:
+        law: The run's residual law (its correction unused).
+        scenarios: Env keywords of each row, in order.
+    """
+
+    def __init__(self, law: ResidualLaw, scenarios: list[Mapping[str, Any]]) -> None:
+        from hps_gym.controllers.residual import bound_to_car
+        from hps_gym.controllers.strut import find_config
+
+        self.law = law
+        self.groups: list[tuple[ResidualLaw, np.ndarray]] = []
+        if law.spec is not None and bound_to_car(law.spec["law"]):
+            cars: dict[Any, list[int]] = {}
+            kws: dict[Any, Mapping[str, Any]] = {}
+            for i, kw in enumerate(scenarios):
+                car = find_config(dict(kw)).car()
+                cars.setdefault(car, []).append(i)
+                kws.setdefault(car, kw)
+            self.groups = [(law.for_env(dict(kws[car])), np.asarray(rows))
+                           for car, rows in cars.items()]
+
+    def actions(self, raw: np.ndarray, corrections: np.ndarray) -> np.ndarray:
+        """``clip(law(raw) + scale * corrections, -1, 1)`` (n, 1), row by row's car."""
+        if not self.groups:
+            base = base_actions(self.law.base, raw)
+        else:
+            base = np.empty(len(raw))
+            for law, rows in self.groups:
+                base[rows] = base_actions(law.base, raw[rows])
+        return residual_action(base, corrections, self.law.scale)
 
 
 def residual_law(spec: Mapping[str, Any], env_kwargs: Mapping[str, Any]) -> ResidualLaw:

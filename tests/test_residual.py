@@ -217,6 +217,26 @@ def test_a_residual_over_a_law_bound_to_the_car_runs_each_cars_law(tmp_path,
                               pol.make({**FIELD, "axle": "front", "load": "full"}).predict(obs)[0])
 
 
+def test_validation_rows_each_run_their_own_cars_law(sensor_obs) -> None:
+    from agents.residual import ScenarioLaws
+
+    cases = [{**FIELD, "axle": a, "load": ld, "duration": d}
+             for a, ld, d in (("rear", "empty", 2.0), ("front", "full", 2.0),
+                              ("rear", "empty", 5.0), ("front", "empty", 2.0))]
+    spec = {"law": "hybrid", "scale": 0.5, "gains": resolved_gains("hybrid", FIELD)}
+    laws = ScenarioLaws(ResidualLaw.from_spec(spec, FIELD), cases)
+    assert len(laws.groups) == 3  # two scenarios share a car
+    obs = sensor_obs(4, seed=3)
+    corr = np.array([0.0, 0.5, -0.4, 1.0])
+    got = laws.actions(obs, corr)
+    for i, kw in enumerate(cases):
+        base = base_actions(make_controller("hybrid", kw), obs[i:i + 1])
+        assert got[i, 0] == residual_action(base, corr[i:i + 1], 0.5)[0, 0]
+    on_off = ScenarioLaws(ResidualLaw.from_spec({"law": "mixed_sh_add", "scale": 0.5}, ENV),
+                          cases)
+    assert on_off.groups == []
+
+
 def test_tiny_training_run_starts_at_the_law_and_exports(tmp_path, sensor_obs) -> None:
     from agents.callbacks import read_curves
     from agents.pretrained import load
