@@ -8,8 +8,10 @@ actions agree to float32 rounding (``tests/test_compiled_policy.py``: within 1e-
 bit for bit. ``ExportedPolicy`` stays the reference that the benchmark's rows use.
 
 A residual agent (:class:`~agents.pretrained.ResidualExportedPolicy`) over an on-off law
-compiles too: the same call adds the law's opening on the current observation, in the
-law's own float64 arithmetic, to the scaled correction and clips the sum into [-1, 1].
+or the hybrid law compiles too: the same call adds the law's opening on the current
+observation, in the law's own float64 arithmetic, to the scaled correction and clips the
+sum into [-1, 1]. The hybrid reads its car (gain, orifice law, valve map): compile the
+agent bound to the car it drives (``CompiledPolicy(agent.for_env(env))``).
 
     from agents import load_pretrained
     from agents.compiled_policy import CompiledPolicy
@@ -27,11 +29,13 @@ import numpy as np
 from hps_gym._numba_cache import bind_caches
 from hps_gym.controllers import acceleration, hooks
 
-__all__ = ["LAW_CODES", "CompiledPolicy"]
+__all__ = ["COMPILED_LAWS", "LAW_CODES", "CompiledPolicy"]
 
 _ACT_CODES = {"identity": 0, "relu": 1, "tanh": 2}
 LAW_CODES = {"skyhook_on_off": 1, "groundhook_on_off": 2, "add": 3, "mixed_sh_add": 4}
 """The on-off laws a compiled residual agent can add."""
+COMPILED_LAWS = (*LAW_CODES, "hybrid")
+"""Every law a compiled residual agent can add."""
 
 _skyhook_on, _groundhook_on, _add_on, _mixed_low = (
     numba.njit(f) for f in (hooks.skyhook_on, hooks.groundhook_on, acceleration.add_on,
@@ -61,6 +65,35 @@ def _residual_step(obs, hist, mean, std, clip, weights, biases, acts, tanh_out, 
                    idx, code, alpha, on, off, scale):
     _step(obs, hist, mean, std, clip, weights, biases, acts, tanh_out, low, high, out)
     base = _law(obs, idx, code, alpha, on, off)
+    out[0] = np.float32(min(max(base + scale * np.float64(out[0]), -1.0), 1.0))
+
+
+@numba.njit(cache=True)
+def _hybrid(obs, idx, p):
+    """The hybrid law's action (:class:`hps_gym.controllers.hybrid.Hybrid`) as
+    ``base_actions`` gives it; ``p`` = (gain, alpha, K_d, c_f, relief force, check area,
+    A_min, A_max, A_center, log ratio)."""
+    v_rel, v_body = np.float64(obs[idx[0]]), np.float64(obs[idx[2]])
+    v_axle = v_body - v_rel
+    sky = abs(v_body) if v_body * v_rel > 0.0 else 0.0
+    gnd = abs(v_axle) if -v_axle * v_rel > 0.0 else 0.0
+    force = p[0] * (p[1] * sky + (1.0 - p[1]) * gnd)
+    f_orifice = min(force - p[3] * abs(v_rel), p[4])
+    a1 = np.inf
+    if f_orifice > 0.0:
+        a1 = abs(v_rel) * np.sqrt(p[2] / f_orifice)
+    if v_rel < 0.0:
+        a1 -= p[5]
+    a1 = min(max(a1, p[6]), p[7])
+    a = min(max(np.log(a1 / p[8]) / p[9], -1.0), 1.0)
+    return np.float64(np.float32(a))
+
+
+@numba.njit(cache=True)
+def _hybrid_residual_step(obs, hist, mean, std, clip, weights, biases, acts, tanh_out, low,
+                          high, out, idx, p, scale):
+    _step(obs, hist, mean, std, clip, weights, biases, acts, tanh_out, low, high, out)
+    base = _hybrid(obs, idx, p)
     out[0] = np.float32(min(max(base + scale * np.float64(out[0]), -1.0), 1.0))
 
 
@@ -151,15 +184,16 @@ class CompiledPolicy:
         if self._law is None:
             _step(*args)
         else:
-            _residual_step(*args, *self._law)
+            kernel, law_args = self._law
+            kernel(*args, *law_args)
         return self._out.copy(), None
 
 
-def _law_args(policy: Any) -> tuple[Any, ...] | None:
-    """The compiled law's arguments of a residual agent (None for a plain policy).
+def _law_args(policy: Any) -> tuple[Any, tuple[Any, ...]] | None:
+    """(kernel, its law arguments) of a residual agent (None for a plain policy).
 
     Raises:
-        ValueError: a base law the kernel does not have (it has :data:`LAW_CODES`).
+        ValueError: a base law the kernel does not have (it has :data:`COMPILED_LAWS`).
     """
     spec = getattr(policy, "residual_spec", None)
     if spec is None:
@@ -167,15 +201,21 @@ def _law_args(policy: Any) -> tuple[Any, ...] | None:
     from hps_gym.controllers.strut import observation_indices
 
     law = spec["law"]
-    if law not in LAW_CODES:
-        raise ValueError(f"residual law {law!r} not compiled; available {list(LAW_CODES)}")
+    if law not in COMPILED_LAWS:
+        raise ValueError(f"residual law {law!r} not compiled; available {list(COMPILED_LAWS)}")
     base = policy.law.base
     i = observation_indices(policy.env_kwargs)
     idx = np.array([i["deflection_rate"], i["body_acc"], i["body_vel_est"]], np.int64)
+    scale = float(policy.law.scale)
+    if law == "hybrid":
+        m = base.model
+        p = np.array([base.gain, base.alpha, m.damping_constant, m.friction, m.relief_force,
+                      m.check_area, m.a_min, m.a_max, m.a_center, m.half_log_ratio])
+        return _hybrid_residual_step, (idx, p, scale)
     alpha = float(getattr(base, "alpha", 0.0))
     # the law's action as ``base_actions`` gives it: float32, then float64
     on, off = (float(np.float32(base.on_action)), float(np.float32(base.off_action)))
-    return idx, LAW_CODES[law], alpha, on, off, float(policy.law.scale)
+    return _residual_step, (idx, LAW_CODES[law], alpha, on, off, scale)
 
 
 bind_caches(globals(), __name__, ("hps_gym.controllers.hooks", "hps_gym.controllers.acceleration"))

@@ -17,6 +17,7 @@ import csv
 import json
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +25,8 @@ import yaml
 
 from hps_gym.bench.markdown import table
 
-__all__ = ["BEGIN", "END", "FAMILIES", "SBX_RUNS", "pick", "render", "splice"]
+__all__ = ["BEGIN", "END", "FAMILIES", "FIELD_RUNS", "GROUPS", "SBX_RUNS", "Group", "pick",
+           "render", "splice"]
 
 BEGIN = "<!-- begin: SBX runs (python -m agents.v3_report --write docs/agents-v3.md) -->"
 END = "<!-- end: SBX runs -->"
@@ -32,8 +34,28 @@ SBX_RUNS = ("sbx-paper-s0", "sbx-paper-s1", "sbx-paper-s2")
 """The residual runs of ``configs/v3/sbx_paper`` (records under ``records/``)."""
 SCRATCH_RUNS = ("sbx-scratch-paper-s0", "sbx-scratch-paper-s1", "sbx-scratch-paper-s2")
 """The from-scratch runs of ``configs/v3/sbx_scratch_paper``."""
+FIELD_RUNS = ("sbx-field-s0", "sbx-field-s1", "sbx-field-s2")
+"""The residual runs of ``configs/v3/sbx_field`` (over the hybrid, on the field plant)."""
 FAMILIES = ("sine", "bump", "iso", "heldout", "all")
 """The evaluation suite's families, ``all`` last."""
+
+
+@dataclass(frozen=True)
+class Group:
+    """The seeds of one config, the plant they train on and the law they are compared with."""
+
+    runs: tuple[str, ...]
+    plant: str
+    law: str
+    """The law's controller key (``hps-gym evaluate --controllers``)."""
+    label: str
+    """The law's name in the prose."""
+
+
+GROUPS = (Group(SBX_RUNS, "paper", "mixed_sh_add", "Mixed SH-ADD"),
+          Group(SCRATCH_RUNS, "paper", "mixed_sh_add", "Mixed SH-ADD"),
+          Group(FIELD_RUNS, "field", "hybrid", "Hybrid SH-GH"))
+"""Every config the section reports, in order."""
 
 
 def _summary(folder: Path) -> dict[str, Any]:
@@ -130,7 +152,7 @@ def _evaluation_rows(records: Path, runs: Sequence[str], chosen: Sequence[str]
     return rows
 
 
-def _verdict(records: Path, chosen: str) -> str:
+def _verdict(records: Path, chosen: str, label: str) -> str:
     ev = _evaluation(records, chosen)
     if not ev:
         return f"The pick, {chosen}, has no evaluation-suite rows yet."
@@ -140,7 +162,7 @@ def _verdict(records: Path, chosen: str) -> str:
     above = float(a["difference_lo"]) > 0.0
     relation = {"better": "better than", "worse": "worse than"}.get(
         a["verdict"], f"{a['verdict']} from")
-    text = (f"On the evaluation suite the pick, {chosen}, is {relation} Mixed SH-ADD "
+    text = (f"On the evaluation suite the pick, {chosen}, is {relation} {label} "
             f"on `all` ({float(a['difference']):+.2f} [{float(a['difference_lo']):+.2f}, "
             f"{float(a['difference_hi']):+.2f}], n = {a['n']}): its interval is "
             f"{'above' if above else 'not above'} zero; ")
@@ -151,40 +173,46 @@ def _verdict(records: Path, chosen: str) -> str:
     return text
 
 
+def _present(records: Path, runs: Sequence[str]) -> bool:
+    return any((records / r / "summary.yml").exists() for r in runs)
+
+
 def render(records: Path) -> str:
     """The marked section (markers included) from the records under ``records``."""
     root = records.parent
-    configs = [(runs, pick(records, runs)) for runs in (SBX_RUNS, SCRATCH_RUNS)
-               if any((records / r / "summary.yml").exists() for r in runs)]
-    chosen = [c for _, c in configs]
+    groups = [(g, pick(records, g.runs)) for g in GROUPS if _present(records, g.runs)]
+    every = tuple(r for g, _ in groups for r in g.runs)
     parts = [BEGIN, "", "Update rate of the training loop (`python scripts/update_rate.py "
              "--out docs/agents/v3/update_rate.json`):", ""]
     rate_path = root / "update_rate.json"
     if rate_path.exists():
         parts += _rate_table(json.loads(rate_path.read_text()))
-    parts += ["", "Runs (validation `suite_paper`; a residual run's step 0 is the untrained "
-              "residual, i.e. the law; a from-scratch run's step 0 is its untrained actor):",
-              ""]
+    parts += ["", "Runs (validation: the plant's half of the validation split, `suite_paper` "
+              "or `suite_field`; a residual run's step 0 is the untrained residual, i.e. the "
+              "law; a from-scratch run's step 0 is its untrained actor):", ""]
     parts += table(("run", "steps", "updates", "wall [min]", "updates/s", "UTD",
-                    "step 0", "best (step)", "final"),
-                   _run_rows(records, SBX_RUNS + SCRATCH_RUNS))
-    picks = "; ".join(f"**{c}** of {', '.join(r for r in runs)}" for runs, c in configs)
+                    "step 0", "best (step)", "final"), _run_rows(records, every))
+    picks = "; ".join(f"**{c}** of {', '.join(g.runs)}" for g, c in groups)
     parts += ["", f"Selection rule (per config, the highest best validation objective of its "
               f"seeds): {picks}.", "",
-              "Paired with the law on validation (`scripts/residual_compare.py --seeds 6`; "
-              "agent - law [% points], 95 % t-interval):", ""]
-    parts += table(("selected model", "selection seeds 0-1", "unseen seeds 2-5",
+              "Paired with the plant's law on validation (`scripts/residual_compare.py "
+              "--seeds 6`; agent - law [% points], 95 % t-interval):", ""]
+    parts += table(("selected model", "law", "selection seeds 0-1", "unseen seeds 2-5",
                     "unseen, over seed means", "unseen by family: sine / bump / ISO",
                     "residual RMS / 95th pct."),
-                   _compare_rows(records, SBX_RUNS + SCRATCH_RUNS))
-    parts += ["", "On the evaluation suite (`hps-gym evaluate --plants paper --controllers "
-              "mixed_sh_add --agent <export> --no-frontier --no-plots --jobs 1`, each run's "
-              "`evaluation/`; agent - Mixed SH-ADD [% points], 95 % interval, n = 5 road "
-              "seeds per family and 15 strata on `all`):", ""]
-    parts += table(("run", *FAMILIES), _evaluation_rows(records, SBX_RUNS + SCRATCH_RUNS,
-                                                         chosen))
-    for c in chosen:
-        parts += ["", _verdict(records, c)]
+                   [(r[0], g.label, *r[1:]) for g, _ in groups
+                    for r in _compare_rows(records, g.runs)])
+    for plant in dict.fromkeys(g.plant for g, _ in groups):
+        mine = [(g, c) for g, c in groups if g.plant == plant]
+        law = mine[0][0]
+        parts += ["", f"On the evaluation suite, {plant} plant (`hps-gym evaluate --plants "
+                  f"{plant} --controllers {law.law} --agent <export> --no-frontier --no-plots "
+                  f"--jobs 1`, each run's `evaluation/`; agent - {law.label} [% points], 95 % "
+                  "interval, n = 5 road seeds per family and 15 strata on `all`):", ""]
+        parts += table(("run", *FAMILIES), _evaluation_rows(
+            records, tuple(r for g, _ in mine for r in g.runs), [c for _, c in mine]))
+        for g, c in mine:
+            parts += ["", _verdict(records, c, g.label)]
     parts += ["", END]
     return "\n".join(parts)
 

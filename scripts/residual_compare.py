@@ -60,6 +60,14 @@ class Recorder:
                                      * np.asarray(self.agent.correction(obs))).reshape(-1))
         return self.agent.predict(obs)
 
+    def for_env(self, env: Any) -> Recorder:
+        """The recorder of the agent bound to ``env``'s car (its ``for_env``), sharing
+        this one's record."""
+        bind = getattr(self.agent, "for_env", None)
+        out = Recorder(bind(env) if callable(bind) else self.agent)
+        out.sizes = self.sizes
+        return out
+
 
 def compare(agent_path: str, law: str, plant: str, seeds: int) -> dict[str, Any]:
     """The paired comparison (see the module docstring)."""
@@ -74,7 +82,7 @@ def compare(agent_path: str, law: str, plant: str, seeds: int) -> dict[str, Any]
         rollout.Policy("passive", "passive", lambda env: controllers.make_controller(
             "passive", env)),
         rollout.Policy(law, law, lambda env: controllers.make_controller(law, env)),
-        rollout.Policy("agent", "agent", lambda env: rec, env_kwargs=obs_kw, kind="agent"),
+        rollout.Policy("agent", "agent", rec.for_env, env_kwargs=obs_kw, kind="agent"),
     ]
     scenarios = suite.validation_scenarios(seeds)
     t0 = time.perf_counter()

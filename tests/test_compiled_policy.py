@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 
-def _episode_obs(policy, n=120):
+def _episode_obs(policy, n=120, **car):
     import gymnasium as gym
 
     import hps_gym  # noqa: F401
 
-    kw = {k: v for k, v in policy.env_kwargs.items() if k != "reward"}
+    kw = {k: v for k, v in {**policy.env_kwargs, **car}.items() if k != "reward"}
     env = gym.make("HPSQuarterCar-v0", **kw, duration=n * 0.01,
                    road={"type": "iso8608", "class": "E", "speed": 10.0, "seed": 1})
     obs, _ = env.reset(seed=0)
@@ -59,7 +59,7 @@ def test_episode_start_restarts_the_history_and_batches_are_refused():
         compiled.predict(observations[:2])
 
 
-def _residual_agent(tmp_path, law, stack=3):
+def _residual_agent(tmp_path, law, stack=3, plant="paper"):
     from agents.pretrained import load_exported, write_exported
     from hps_gym.controllers.residual import resolved_gains
 
@@ -68,8 +68,8 @@ def _residual_agent(tmp_path, law, stack=3):
     layers = [(rng.normal(size=(16, n_obs * stack)).astype(np.float32),
                rng.normal(size=16).astype(np.float32)),
               (0.3 * rng.normal(size=(1, 16)).astype(np.float32), np.zeros(1, np.float32))]
-    env_kwargs = {"observation": "sensors", "strut_pressure": True}
-    spec = {"law": law, "scale": 0.5, "gains": resolved_gains(law, {"plant": "paper"})}
+    env_kwargs = {"observation": "sensors", "strut_pressure": True, "plant": plant}
+    spec = {"law": law, "scale": 0.5, "gains": resolved_gains(law, {"plant": plant})}
     write_exported(tmp_path / law, layers, ["relu", "identity"], "tanh",
                    np.array([-1.0], np.float32), np.array([1.0], np.float32),
                    (np.zeros(n_obs * stack), np.full(n_obs * stack, 4.0), 10.0, 1e-8),
@@ -92,6 +92,27 @@ def test_compiled_residual_agent_is_the_exported_one(tmp_path, law):
     # both openings of the law occur, and the correction moves the action off them
     base = base_actions(exported.law.base, observations)
     assert len(np.unique(base)) == 2 and np.abs(want[:, 0] - base).max() > 0.05
+
+
+def test_compiled_residual_over_the_hybrid_is_the_bound_exported_one(tmp_path):
+    from agents.compiled_policy import CompiledPolicy
+    from hps_gym.controllers.residual import base_actions
+
+    agent = _residual_agent(tmp_path, "hybrid", plant="field")
+    car = {**agent.env_kwargs, "axle": "rear", "load": "empty"}
+    bound = agent.for_env(car)
+    observations = _episode_obs(bound, axle="rear", load="empty")  # the car it is bound to
+    assert (bound.law.base.axle, agent.law.base.axle) == ("rear", "front")
+    compiled = CompiledPolicy(bound)
+    bound.reset()
+    got = np.array([compiled.predict(o)[0] for o in observations])
+    want = np.array([bound.predict(o)[0] for o in observations])
+    np.testing.assert_allclose(got, want, atol=1e-5)
+    base = base_actions(bound.law.base, observations)
+    assert len(np.unique(base)) > 20  # a continuous law, not two openings
+    with pytest.raises(AssertionError):  # the unbound agent is another car's law
+        np.testing.assert_allclose(
+            base, base_actions(agent.law.base, observations), atol=1e-3)
 
 
 def test_a_residual_law_the_kernel_does_not_have_is_named(tmp_path):

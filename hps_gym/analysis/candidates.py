@@ -129,9 +129,9 @@ def policy_from(obj: Any, name: str | None = None,
 def _bound(policy: Any, env: Any) -> Any:
     """The policy for the cars of ``env``: its ``for_env(env)`` when it has one (an agent
     whose base law reads the car's parameters, as a law built for that env does), else the
-    policy itself."""
+    policy itself (and for ``env=None``: unbound, for a caller that binds per car)."""
     for_env = getattr(policy, "for_env", None)
-    return for_env(env) if callable(for_env) else policy
+    return for_env(env) if callable(for_env) and env is not None else policy
 
 
 def _import(spec: str) -> Any:

@@ -128,6 +128,9 @@ def run_agent(case: Case, policy: Any, passive_return: float | None = None) -> A
         if abs(j - passive_return) > 1e-9 * max(1.0, abs(passive_return)):
             raise SystemExit(f"{case.name}: the passive strut scores {j!r} in the env of "
                              f"{sc.env_kwargs}, not the scenario's {passive_return!r}")
+    bind = getattr(policy, "for_env", None)
+    if callable(bind):  # an agent over a law that reads the car: bound to this car
+        policy = bind(sc.env_kwargs)
     if callable(getattr(policy, "reset", None)):
         policy.reset()  # an agent that keeps an observation history starts from rest
     return rollout(sc, policy=lambda obs: policy.predict(obs)[0])
