@@ -243,6 +243,14 @@ def test_add_agents_adds_scored_rows_without_touching_the_others(tmp_path):
             assert y.headroom_closed == pytest.approx(
                 headroom_closed(j, means["best_constant"], means["ceiling"]), rel=1e-12)
 
+    # --own-plant: td3-long was trained on the paper plant only; its field rows go
+    assert optimal_ceiling.main(argv + ["--own-plant"]) == 0
+    own = [r for r in csv.DictReader(io.StringIO((data / optimal_ceiling.CSV_NAME).read_text()))
+           if r["controller"] == key]
+    assert {r["plant"] for r in own} == {"paper"}
+    assert {r["scenario"]: r["episode_return"] for r in own} == {
+        n: r["episode_return"] for n, r in agent_rows.items() if r["plant"] == "paper"}
+
 
 def test_named_scenarios_come_from_every_axle_and_load():
     subset = {c.name for c in optimal_ceiling.cases(False, 2.0)}
@@ -255,3 +263,12 @@ def test_named_scenarios_come_from_every_axle_and_load():
         ("paper-sine-2hz-rear-full", 1.0), ("field-iso-c8-front-full", 1.0)]
     with pytest.raises(SystemExit, match="paper-sine-2hz-rear-half.*valid"):
         optimal_ceiling.cases(False, 2.0, ["paper-sine-2hz-rear-half"])
+
+
+def test_a_plants_specialist_is_scored_on_its_plant_only():
+    from agents import load_pretrained
+    from hps_gym.optimal.study.additions import trained_plants
+
+    assert trained_plants(load_pretrained("residual-paper"), ("paper", "field")) == ("paper",)
+    assert trained_plants(load_pretrained("sensors-v2"), ()) == ("paper", "field")
+    assert trained_plants(object(), ("field",)) == ("field",)  # says nothing: every plant

@@ -51,6 +51,13 @@ def load_agents(spec: str) -> dict[str, Any]:
     return out
 
 
+def trained_plants(policy: Any, default: Sequence[str]) -> tuple[str, ...]:
+    """The plants an agent was trained on (its ``describe().plants``), else ``default``."""
+    describe = getattr(policy, "describe", None)
+    plants = tuple(getattr(describe(), "plants", ()) or ()) if callable(describe) else ()
+    return plants or tuple(default)
+
+
 def _merge_additions(old: Sequence[dict[str, Any]], new: dict[str, Any]
                      ) -> list[dict[str, Any]]:
     """Earlier additions less the controllers ``new`` replaces, then ``new``."""
@@ -71,9 +78,11 @@ def _mpc_horizon(rows: Sequence[dict[str, Any]], default: int) -> int:
 
 
 def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, version: str,
-               horizon: int, mpc: bool = True) -> None:
+               horizon: int, mpc: bool = True, own_plant: bool = False) -> None:
     """Add (or replace) the rows ``agent:NAME`` in the results folder ``data`` and rewrite
-    ``out/ceiling.md`` and its figure, without solving anything.
+    ``out/ceiling.md`` and its figure, without solving anything. ``own_plant``: an agent
+    gets rows on the scenarios of the plants it was trained on only (its
+    ``describe().plants``: a plant's specialist is scored on its plant).
 
     Raises:
         SystemExit: Missing files, a scenario without its passive, best fixed or ceiling
@@ -82,6 +91,8 @@ def add_agents(data: Path, out: Path, agents: dict[str, Any], command: str, vers
     def rows_of(case: Any, j_p: float, j_b: float, j_c: float) -> list[tuple[dict, Any]]:
         out = []
         for agent, pol in agents.items():
+            if own_plant and case.plant not in trained_plants(pol, (case.plant,)):
+                continue
             ro = run_agent(case, pol, passive_return=j_p)
             out.append((agent_row(case, agent, pol, ro, j_p, j_b, j_c), ro))
         return out

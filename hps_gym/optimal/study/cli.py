@@ -64,6 +64,10 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
     ap.add_argument("--add-agents", action="store_true",
                     help="only add (or replace) the --agents rows in the results of "
                          "--data-out and rewrite --out's ceiling.md and figure (no solve)")
+    ap.add_argument("--own-plant", action="store_true",
+                    help="with --add-agents: roll each agent on the scenarios of the plants "
+                         "it was trained on only (a plant's specialist; default: every "
+                         "scenario)")
     ap.add_argument("--add-fast-mpc", nargs="?", const=",".join(FAST_MPC), default=None,
                     metavar="ROW[,ROW...]",
                     help="only add (or replace) the fast MPC's rows (Gauss-Newton SQP; "
@@ -107,7 +111,7 @@ def main(argv: Sequence[str] | None = None, prog: str = "hps-gym ceiling") -> in
         if not agents:
             raise SystemExit("--add-agents needs --agents NAME[,NAME...]")
         add_agents(args.data_out, args.out, agents, command.strip(), version, args.horizon,
-                   mpc=not args.no_mpc)
+                   mpc=not args.no_mpc, own_plant=args.own_plant)
         return 0
     todo = cases(args.all, args.duration, [s for s in args.scenarios.split(",") if s])
     if args.horizon_study:
