@@ -335,6 +335,27 @@ def test_agent_policy_from_a_loader_drops_its_reward():
         evaluate.agent_policy("missing", loaders=[boom])
 
 
+def test_a_candidate_with_for_env_is_bound_to_each_env_it_drives():
+    seen = []
+
+    class PerCar:
+        env_kwargs = {}
+
+        def __init__(self, car=None):
+            self.car = car
+
+        def for_env(self, env):
+            seen.append(env)
+            return PerCar(env["axle"])
+
+        def predict(self, observation, state=None, episode_start=None, deterministic=True):
+            return np.zeros((len(observation), 1), np.float32), state
+
+    pol = candidates.policy_from(PerCar(), "per_car")
+    assert pol.make({"axle": "rear"}).car == "rear" and seen == [{"axle": "rear"}]
+    assert pol.make(None).car is None  # no env: unbound (the caller binds per car)
+
+
 def test_evaluate_writes_summary_csv_with_the_required_columns(tmp_path, capsys):
     assert evaluate.main(["--quick", "--seeds", "2", "--out", str(tmp_path), "--quiet",
                           "--controllers", "best_passive,skyhook_continuous",
