@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -213,11 +214,14 @@ class ResidualExportedPolicy(ExportedPolicy):
         """This agent driving the car of ``env``: a law bound to the car (skyhook,
         groundhook, hybrid: :func:`hps_gym.controllers.residual.bound_to_car`) is rebuilt
         for that car's parameters, with its gains and scale; the network is shared, the
-        observation history is the copy's own. An on-off base: the agent itself."""
+        observation history is the copy's own. An on-off base: the agent itself. Env
+        keywords (a mapping) are read over the agent's own (its plant and observation)."""
         from hps_gym.controllers.residual import bound_to_car
 
         if not bound_to_car(self.residual_spec["law"]):
             return self
+        if isinstance(env, Mapping):
+            env = {**self.env_kwargs, **env}
         bound = copy.copy(self)
         bound.law = self.law.for_env(env)
         bound._stack = FrameStack(self.frame_stack) if self.frame_stack > 1 else None

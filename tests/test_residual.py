@@ -213,6 +213,8 @@ def test_a_residual_over_a_law_bound_to_the_car_runs_each_cars_law(tmp_path,
         bound = pol.make(env)
         assert np.array_equal(bound.predict(obs)[0], make_controller("hybrid", env).predict(obs)[0])
     rear = {**FIELD, "axle": "rear", "load": "empty"}
+    short = agent.for_env({"axle": "rear", "load": "empty"})  # the agent's plant is kept
+    assert np.array_equal(short.predict(obs)[0], make_controller("hybrid", rear).predict(obs)[0])
     assert not np.array_equal(pol.make(rear).predict(obs)[0],
                               pol.make({**FIELD, "axle": "front", "load": "full"}).predict(obs)[0])
 

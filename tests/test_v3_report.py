@@ -22,14 +22,15 @@ def test_the_page_holds_the_rendered_section() -> None:
     assert v3_report.splice(page, section) == page
 
 
-def test_the_shipped_residual_agent_is_the_rules_pick() -> None:
-    chosen = v3_report.pick(RECORDS, v3_report.SBX_RUNS)
-    meta = yaml.safe_load((ROOT / "agents" / "pretrained" / "residual-paper" /
-                           "agent.yml").read_text())
+@pytest.mark.parametrize("runs, name, law", [(v3_report.SBX_RUNS, "residual-paper", "mixed_sh_add"),
+                                             (v3_report.FIELD_RUNS, "residual-field", "hybrid")])
+def test_the_shipped_residual_agent_is_the_rules_pick(runs, name, law) -> None:
+    chosen = v3_report.pick(RECORDS, runs)
+    meta = yaml.safe_load((ROOT / "agents" / "pretrained" / name / "agent.yml").read_text())
     summary = yaml.safe_load((RECORDS / chosen / "summary.yml").read_text())
     assert meta["training"] == summary
     assert meta["seed"] == int((RECORDS / chosen / "seed.txt").read_text())
-    assert meta["residual"]["law"] == "mixed_sh_add"
+    assert meta["residual"]["law"] == law
 
 
 def _copy(tmp_path: Path) -> Path:
