@@ -103,6 +103,35 @@ def test_the_pages_claims_about_the_sbx_runs_hold() -> None:
         assert all(_agent_rows(run)[f]["verdict"] == "worse" for f in v3_report.FAMILIES)
 
 
+def test_the_pages_claims_about_the_field_runs_hold() -> None:
+    """The sentences of docs/agents-v3.md's field-plant item."""
+    import json
+
+    sizes = []
+    for run in v3_report.FIELD_RUNS:  # 'each of the three seeds is better ... on all'
+        ev = _agent_rows(run)
+        assert ev["all"]["verdict"] == "better" and float(ev["all"]["difference_lo"]) > 0.0
+        assert 0.07 <= round(float(ev["all"]["difference"]), 2) <= 0.17, run
+        c = json.loads((RECORDS / run / "compare_best.json").read_text())
+        assert c["unseen_seeds"]["paired_difference_over_episodes"]["lo"] > 0.0, run
+        assert c["unseen_seeds"]["paired_difference_over_episodes"]["n"] == 96
+        sizes.append(c["residual_size"]["rms"])
+    assert (min(sizes), max(sizes)) == (0.0105, 0.0175)  # 'RMS 0.011-0.018'
+    chosen = v3_report.pick(RECORDS, v3_report.FIELD_RUNS)
+    assert chosen == "sbx-field-s2"
+    ev = _agent_rows(chosen)
+    assert all(float(ev[f]["difference_hi"]) >= 0.0 for f in v3_report.FAMILIES)
+    assert all(float(ev[f]["difference"]) > 0.0 for f in v3_report.FAMILIES)
+    bump = _agent_rows("sbx-field-s1")["bump"]  # 'one seed (s1) is worse on bump'
+    assert bump["verdict"] == "worse" and float(bump["difference_hi"]) < 0.0
+    others = [r for r in v3_report.FIELD_RUNS if r != "sbx-field-s1"]
+    assert all(float(_agent_rows(r)[f]["difference_hi"]) >= 0.0
+               for r in others for f in v3_report.FAMILIES)
+    hybrid = [r for r in csv.DictReader(open(RECORDS / chosen / "evaluation" / "summary.csv"))
+              if r["controller"] == "hybrid" and r["family"] == "all"]
+    assert abs(float(hybrid[0]["objective"]) - 48.0) < 1.0  # 'the hybrid scores about +48'
+
+
 def test_the_pages_step_cost_of_the_shipped_agent_is_the_record() -> None:
     import json
 
