@@ -25,7 +25,7 @@ import yaml
 
 from hps_gym.bench.markdown import table
 
-__all__ = ["BEGIN", "END", "FAMILIES", "FIELD_RUNS", "GROUPS", "SBX_RUNS", "Group", "pick",
+__all__ = ["BEGIN", "END", "FAMILIES", "FAST_FIELD_RUNS", "FIELD_RUNS", "GROUPS", "SBX_RUNS", "Group", "pick",
            "render", "splice"]
 
 BEGIN = "<!-- begin: SBX runs (python -m agents.v3_report --write docs/agents-v3.md) -->"
@@ -36,6 +36,8 @@ SCRATCH_RUNS = ("sbx-scratch-paper-s0", "sbx-scratch-paper-s1", "sbx-scratch-pap
 """The from-scratch runs of ``configs/v3/sbx_scratch_paper``."""
 FIELD_RUNS = ("sbx-field-s0", "sbx-field-s1", "sbx-field-s2")
 """The residual runs of ``configs/v3/sbx_field`` (over the hybrid, on the field plant)."""
+FAST_FIELD_RUNS = ("fast-field-s0", "fast-field-s1", "fast-field-s2")
+"""The runs of the quick field recipe ``configs/v3/fast_field`` (200k updates)."""
 FAMILIES = ("sine", "bump", "iso", "heldout", "all")
 """The evaluation suite's families, ``all`` last."""
 
@@ -54,7 +56,8 @@ class Group:
 
 GROUPS = (Group(SBX_RUNS, "paper", "mixed_sh_add", "Mixed SH-ADD"),
           Group(SCRATCH_RUNS, "paper", "mixed_sh_add", "Mixed SH-ADD"),
-          Group(FIELD_RUNS, "field", "hybrid", "Hybrid SH-GH"))
+          Group(FIELD_RUNS, "field", "hybrid", "Hybrid SH-GH"),
+          Group(FAST_FIELD_RUNS, "field", "hybrid", "Hybrid SH-GH"))
 """Every config the section reports, in order."""
 
 

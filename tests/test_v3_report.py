@@ -132,6 +132,31 @@ def test_the_pages_claims_about_the_field_runs_hold() -> None:
     assert abs(float(hybrid[0]["objective"]) - 48.0) < 1.0  # 'the hybrid scores about +48'
 
 
+def test_the_pages_claims_about_the_quick_field_recipe_hold() -> None:
+    import json
+
+    alone = yaml.safe_load((RECORDS / "fast-field-s0-alone" / "summary.yml").read_text())
+    assert f"{alone['wall_time_s'] / 60:.1f}" == "5.6" and alone["wall_time_s"] == 335.6
+    assert alone["gradient_updates"] == 198_000
+    with open(RECORDS / "fast-field-s0-alone" / "curves.csv", newline="") as fh:
+        alone_curve = [r["val_objective"] for r in csv.DictReader(fh)]
+    with open(RECORDS / "fast-field-s0" / "curves.csv", newline="") as fh:
+        assert alone_curve == [r["val_objective"] for r in csv.DictReader(fh)]
+    walls = [yaml.safe_load((RECORDS / r / "summary.yml").read_text())["wall_time_s"] / 60
+             for r in v3_report.FAST_FIELD_RUNS]
+    assert (f"{min(walls):.1f}", f"{max(walls):.1f}") == ("10.5", "10.8")
+    for run in v3_report.FAST_FIELD_RUNS:
+        c = json.loads((RECORDS / run / "compare_best.json").read_text())
+        assert c["unseen_seeds"]["paired_difference_over_episodes"]["lo"] > 0.0, run
+    chosen = v3_report.pick(RECORDS, v3_report.FAST_FIELD_RUNS)
+    c = json.loads((RECORDS / chosen / "compare_best.json").read_text())
+    iv = c["unseen_seeds"]["paired_difference_over_episodes"]
+    page = " ".join((ROOT / "docs" / "agents-v3.md").read_text().split())
+    assert f"the pick, {chosen}, by {v3_report._iv(iv)} (n = {iv['n']})" in page
+    ev = _agent_rows(chosen)
+    assert ev["all"]["verdict"] == "better" and ev["bump"]["verdict"] == "worse"
+
+
 def test_the_pages_step_cost_of_the_shipped_agent_is_the_record() -> None:
     import json
 
