@@ -25,8 +25,8 @@ import yaml
 
 from hps_gym.bench.markdown import table
 
-__all__ = ["BEGIN", "END", "FAMILIES", "FAST_FIELD_RUNS", "FIELD_RUNS", "GROUPS", "SBX_RUNS", "Group", "pick",
-           "render", "splice"]
+__all__ = ["BEGIN", "END", "FAMILIES", "FAST_FIELD_RUNS", "FIELD_RUNS", "GROUPS", "SBX_RUNS",
+           "Group", "pick", "render", "splice"]
 
 BEGIN = "<!-- begin: SBX runs (python -m agents.v3_report --write docs/agents-v3.md) -->"
 END = "<!-- end: SBX runs -->"
