@@ -163,9 +163,15 @@ def test_the_pages_step_cost_of_the_shipped_agent_is_the_record() -> None:
     rec = json.loads((ROOT / "docs" / "agents" / "v3" / "policy_step.json").read_text())
     a = rec["agents"]["residual-paper"]
     text = " ".join((ROOT / "docs" / "agents-v3.md").read_text().split())
-    want = (f"p50 {a['compiled_us']['p50']:.2f} us, p99 {a['compiled_us']['p99']:.2f} us, "
+    want = (f"`residual-paper`: p50 {a['compiled_us']['p50']:.2f} us, p99 "
+            f"{a['compiled_us']['p99']:.2f} us, "
             f"against CartPole-v1's step at p50 {rec['cartpole_step_us']['p50']:.2f} us in the "
             f"same run (load {rec['load_1min']:.2f}); its numpy export takes p50 "
             f"{a['exported_us']['p50']:.2f} us")
     assert want in text
     assert a["compiled_us"]["p99"] <= 20.0 and a["max_action_difference"] < 1e-6
+    f = rec["agents"]["residual-field"]
+    assert (f"`residual-field`: p50 {f['compiled_us']['p50']:.2f} us, p99 "
+            f"{f['compiled_us']['p99']:.2f} us; its numpy export p50 "
+            f"{f['exported_us']['p50']:.2f} us") in text
+    assert f["compiled_us"]["p99"] <= 20.0 and f["max_action_difference"] < 1e-6
