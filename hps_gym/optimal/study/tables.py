@@ -82,7 +82,7 @@ def summary_table(rows: list[dict[str, Any]]) -> list[str]:
     for plant, fam, n, j in means:
         roads = sorted({r["road"] for r in rows if r["plant"] == plant and r["family"] == fam})
         lines.append(f"| {plant} | ceiling:{fam} | {n} | {', '.join(roads)} | " + " | ".join(
-            f"{j[c]:.2f}" for c in ("passive", *keys, "ceiling")) + " |")
+            _cell(j[c]) for c in ("passive", *keys, "ceiling")) + " |")
     lines += ["", "Yardsticks per ceiling set (fraction of ceiling / headroom closed; the "
               "headroom in % of the passive strut's cost; headroom closed n/a below "
               f"{MIN_HEADROOM_PCT:g} %):", "",
