@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import math
 import shutil
 from pathlib import Path
 
@@ -155,6 +156,26 @@ def test_the_pages_claims_about_the_quick_field_recipe_hold() -> None:
     assert f"the pick, {chosen}, by {v3_report._iv(iv)} (n = {iv['n']})" in page
     ev = _agent_rows(chosen)
     assert ev["all"]["verdict"] == "better" and ev["bump"]["verdict"] == "worse"
+
+
+def test_the_pages_ceiling_headroom_of_the_shipped_agents_is_the_study() -> None:
+    from hps_gym.analysis import ceiling
+
+    c = ceiling.load()
+    page = " ".join((ROOT / "docs" / "agents-v3.md").read_text().split())
+    for plant, agent, law, label in (("paper", "residual-paper", "mixed_sh_add", "Mixed SH-ADD"),
+                                     ("field", "residual-field", "hybrid", "the hybrid")):
+        cells = {k: " / ".join(f"{c.yardsticks(key, plant, f).headroom_closed:+.2f}"
+                               for f in ("sine", "bump", "iso"))
+                 for k, key in (("agent", f"agent:{agent}"), ("law", law))}
+        assert f"`{agent}`: {cells['agent']}; {label}: {cells['law']}" in page
+        other = "field" if plant == "paper" else "paper"  # --own-plant: no rows elsewhere
+        assert math.isnan(c.yardsticks(f"agent:{agent}", other, "sine").fraction_of_ceiling)
+    field = [c.yardsticks("agent:residual-field", "field", f).headroom_closed
+             - c.yardsticks("hybrid", "field", f).headroom_closed for f in ("sine", "bump", "iso")]
+    assert round(max(field), 2) == 0.03  # 'the residual adds at most 0.03 there'
+    assert all(c.yardsticks(f"agent:{a}", p, "iso").headroom_closed < 0.30
+               for a, p in (("residual-paper", "paper"), ("residual-field", "field")))
 
 
 def test_the_pages_step_cost_of_the_shipped_agent_is_the_record() -> None:
