@@ -210,6 +210,11 @@ class ResidualExportedPolicy(ExportedPolicy):
         self.residual_spec = dict(residual)
         self.law = ResidualLaw.from_spec(self.residual_spec, self.env_kwargs)
 
+    @property
+    def plants(self) -> tuple[str, ...]:
+        """The plant it is made for: its law's gains are that plant's (a specialist)."""
+        return (str(self.env_kwargs.get("plant", "paper")),)
+
     def for_env(self, env: Any) -> ResidualExportedPolicy:
         """This agent driving the car of ``env``: a law bound to the car (skyhook,
         groundhook, hybrid: :func:`hps_gym.controllers.residual.bound_to_car`) is rebuilt

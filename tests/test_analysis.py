@@ -356,6 +356,24 @@ def test_a_candidate_with_for_env_is_bound_to_each_env_it_drives():
     assert pol.make(None).car is None  # no env: unbound (the caller binds per car)
 
 
+def test_a_plants_specialist_is_scored_on_its_plants_only(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    pol = candidates.policy_from(type("Field", (), {
+        "env_kwargs": {}, "plants": ("field",),
+        "predict": lambda self, o, state=None, episode_start=None, deterministic=True:
+        (np.zeros((len(o), 1), np.float32), state)})(), "f")
+    assert pol.plants == ("field",)
+    assert candidates.policy_from(lambda o: np.zeros((len(o), 1)), "g", {}).plants is None
+    assert evaluate.main(["--quick", "--seeds", "2", "--families", "sine", "--no-plots",
+                          "--quiet", "--agent", "residual-field", "--agent", "td3",
+                          "--out", str(tmp_path)]) == 0
+    with open(tmp_path / "summary.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    plants = {c: {r["plant"] for r in rows if r["controller"] == c}
+              for c in ("agent:residual-field", "agent:td3")}
+    assert plants == {"agent:residual-field": {"field"}, "agent:td3": {"paper", "field"}}
+
+
 def test_evaluate_writes_summary_csv_with_the_required_columns(tmp_path, capsys):
     assert evaluate.main(["--quick", "--seeds", "2", "--out", str(tmp_path), "--quiet",
                           "--controllers", "best_passive,skyhook_continuous",

@@ -7,9 +7,10 @@
   rl-baselines3-zoo log folder): the agent loaders registered as entry points
   (:mod:`hps_gym.plugins`; this repository's agents package registers one), in turn.
 
-A candidate with a ``for_env(env)`` method is bound to each env it drives (``make``
-calls it once per vector env), as a classical law is built for each env: a residual agent
-over a law that reads the car's parameters uses it.
+A candidate with a ``plants`` attribute (a tuple of plant names) is a specialist of those
+plants: the main job scores it there only. A candidate with a ``for_env(env)`` method is
+bound to each env it drives (``make`` calls it once per vector env), as a classical law is
+built for each env: a residual agent over a law that reads the car's parameters uses it.
 
 What a candidate observes (the env keywords ``observation``, ``preview``,
 ``strut_pressure``) is read from the candidate (its ``env_kwargs``, from its files) or
@@ -122,8 +123,10 @@ def policy_from(obj: Any, name: str | None = None,
     knows, payloads = _knows(obj, kwargs)
     label = str(name or getattr(obj, "name", None) or type(obj).__name__)
     observes = {k: v for k, v in kwargs.items() if k in OBSERVATION_KEYS}
+    plants = getattr(obj, "plants", None)
     return Policy(f"agent:{label}", f"agent {label}", lambda env, o=agent: _fresh(_bound(o, env)),
-                  env_kwargs=observes, knows=knows, kind="agent", trained_payloads=payloads)
+                  env_kwargs=observes, knows=knows, kind="agent", trained_payloads=payloads,
+                  plants=None if plants is None else tuple(plants))
 
 
 def _bound(policy: Any, env: Any) -> Any:

@@ -31,7 +31,8 @@ from hps_gym.analysis.rollout import Policy
 __all__ = ["MODELS", "JobResult", "agent_policy", "classical_policies", "evaluate", "main",
            "run_job"]
 
-DEFAULT_AGENTS = ("sensors-v2", "preview-v2", "td3-long", "distill-preview", "distill-preview-v2")
+DEFAULT_AGENTS = ("sensors-v2", "preview-v2", "td3-long", "distill-preview", "distill-preview-v2",
+                  "residual-paper", "residual-field")
 """The shipped agents the main job evaluates (when an entry point can load them)."""
 NOMINAL_LOAD = "full"
 """Payload of the load-blind law's strut model: the paper's design case."""
@@ -373,8 +374,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     def policies(plant: str) -> list[Policy]:
         ks = None if keys is None else [best_law(plant, args.gains) if k == "best_law" else k
                                          for k in keys]
+        own = [a for a in agents if a.plants is None or plant in a.plants]
         return [*classical_policies(plant, ks, args.gains, extras=args.controllers is None
-                                    and not args.quick), *agents]
+                                    and not args.quick), *own]
 
     command = " ".join(["hps-gym evaluate", *argv])
     path = evaluate(policies, args.out, plants, args.quick, args.seeds, families, args.threads,

@@ -57,6 +57,8 @@ class Policy:
             the agents).
         trained_payloads: An agent whose training randomised the payload (so the
             held-out mid payload is not held out for it).
+        plants: The plants the controller is made for (a plant's specialist, e.g. a
+            residual over a law tuned on that plant); None: every plant.
     """
 
     key: str
@@ -68,6 +70,7 @@ class Policy:
     gains: Mapping[str, Any] = field(default_factory=dict)
     best: bool = False
     trained_payloads: bool = False
+    plants: tuple[str, ...] | None = None
 
 
 class FixedActions:
