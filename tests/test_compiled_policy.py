@@ -77,25 +77,32 @@ def _residual_agent(tmp_path, law, stack=3, plant="paper"):
     return load_exported(tmp_path / law)
 
 
-@pytest.mark.parametrize("law", ["skyhook_on_off", "groundhook_on_off", "add", "mixed_sh_add"])
-def test_compiled_residual_agent_is_the_exported_one(tmp_path, law):
+def _compiled_matches(exported, observations):
+    """The compiled step of ``exported`` over ``observations`` equals its ``predict`` (to
+    float32 rounding); returns the exported actions."""
     from agents.compiled_policy import CompiledPolicy
-    from hps_gym.controllers.residual import base_actions
 
-    exported = _residual_agent(tmp_path, law)
-    observations = _episode_obs(exported)
     compiled = CompiledPolicy(exported)
     exported.reset()
     got = np.array([compiled.predict(o)[0] for o in observations])
     want = np.array([exported.predict(o)[0] for o in observations])
     np.testing.assert_allclose(got, want, atol=1e-5)
+    return want
+
+
+@pytest.mark.parametrize("law", ["skyhook_on_off", "groundhook_on_off", "add", "mixed_sh_add"])
+def test_compiled_residual_agent_is_the_exported_one(tmp_path, law):
+    from hps_gym.controllers.residual import base_actions
+
+    exported = _residual_agent(tmp_path, law)
+    observations = _episode_obs(exported)
+    want = _compiled_matches(exported, observations)
     # both openings of the law occur, and the correction moves the action off them
     base = base_actions(exported.law.base, observations)
     assert len(np.unique(base)) == 2 and np.abs(want[:, 0] - base).max() > 0.05
 
 
 def test_compiled_residual_over_the_hybrid_is_the_bound_exported_one(tmp_path):
-    from agents.compiled_policy import CompiledPolicy
     from hps_gym.controllers.residual import base_actions
 
     agent = _residual_agent(tmp_path, "hybrid", plant="field")
@@ -103,11 +110,7 @@ def test_compiled_residual_over_the_hybrid_is_the_bound_exported_one(tmp_path):
     bound = agent.for_env(car)
     observations = _episode_obs(bound, axle="rear", load="empty")  # the car it is bound to
     assert (bound.law.base.axle, agent.law.base.axle) == ("rear", "front")
-    compiled = CompiledPolicy(bound)
-    bound.reset()
-    got = np.array([compiled.predict(o)[0] for o in observations])
-    want = np.array([bound.predict(o)[0] for o in observations])
-    np.testing.assert_allclose(got, want, atol=1e-5)
+    _compiled_matches(bound, observations)
     base = base_actions(bound.law.base, observations)
     assert len(np.unique(base)) > 20  # a continuous law, not two openings
     with pytest.raises(AssertionError):  # the unbound agent is another car's law
