@@ -134,6 +134,11 @@ class ExportedPolicy:
         if self._stack is not None:
             self._stack.reset()
 
+    def new_history(self) -> None:
+        """Give this policy an observation history of its own, empty (a shallow copy shares
+        its original's)."""
+        self._stack = FrameStack(self.frame_stack) if self.frame_stack > 1 else None
+
     def describe(self) -> Any:
         """What the agent observes and what it was trained on, from its ``agent.yml``
         (:func:`agents.describe.describe`)."""
@@ -228,8 +233,8 @@ class ResidualExportedPolicy(ExportedPolicy):
         if isinstance(env, Mapping):
             env = {**self.env_kwargs, **env}
         bound = copy.copy(self)
+        bound.new_history()
         bound.law = self.law.for_env(env)
-        bound._stack = FrameStack(self.frame_stack) if self.frame_stack > 1 else None
         return bound
 
     def describe(self) -> Any:

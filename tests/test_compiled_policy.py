@@ -110,6 +110,7 @@ def test_compiled_residual_over_the_hybrid_is_the_bound_exported_one(tmp_path):
     bound = agent.for_env(car)
     observations = _episode_obs(bound, axle="rear", load="empty")  # the car it is bound to
     assert (bound.law.base.axle, agent.law.base.axle) == ("rear", "front")
+    assert bound._stack is not agent._stack  # a history of its own (frame stack 3)
     _compiled_matches(bound, observations)
     base = base_actions(bound.law.base, observations)
     assert len(np.unique(base)) > 20  # a continuous law, not two openings
