@@ -20,9 +20,6 @@ output, the box being [-1, 1]).
 
 from __future__ import annotations
 
-import copy
-import dataclasses
-from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -192,78 +189,6 @@ class ExportedPolicy:
             y = np.tanh(y)
             y = self.low + (0.5 * (y + 1.0)) * (self.high - self.low)
         y = np.clip(y, self.low, self.high).astype(np.float32)
-        return (y[0] if single else y), None
-
-
-class ResidualExportedPolicy(ExportedPolicy):
-    """An exported residual agent: its network's correction added to the law it corrects.
-
-    ``predict`` returns ``clip(law(obs) + scale * net(obs), -1, 1)``
-    (:mod:`hps_gym.controllers.residual`); the law (key, every gain, the scale) is stored
-    in ``agent.yml`` under ``residual``, so the agent is self-contained.
-
-    Args:
-        *args: :class:`ExportedPolicy`'s.
-        residual: ``{law, scale, gains}``.
-        **kwargs: :class:`ExportedPolicy`'s.
-    """
-
-    def __init__(self, *args: Any, residual: dict[str, Any], **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        from hps_gym.controllers.residual import ResidualLaw
-
-        self.residual_spec = dict(residual)
-        self.law = ResidualLaw.from_spec(self.residual_spec, self.env_kwargs)
-
-    @property
-    def plants(self) -> tuple[str, ...]:
-        """The plant it is made for: its law's gains are that plant's (a specialist)."""
-        return (str(self.env_kwargs.get("plant", "paper")),)
-
-    def for_env(self, env: Any) -> ResidualExportedPolicy:
-        """This agent driving the car of ``env``: a law bound to the car (skyhook,
-        groundhook, hybrid: :func:`hps_gym.controllers.residual.bound_to_car`) is rebuilt
-        for that car's parameters, with its gains and scale; the network is shared, the
-        observation history is the copy's own. An on-off base: the agent itself. Env
-        keywords (a mapping) are read over the agent's own (its plant and observation)."""
-        from hps_gym.controllers.residual import bound_to_car
-
-        if not bound_to_car(self.residual_spec["law"]):
-            return self
-        if isinstance(env, Mapping):
-            env = {**self.env_kwargs, **env}
-        bound = copy.copy(self)
-        bound.new_history()
-        bound.law = self.law.for_env(env)
-        return bound
-
-    def describe(self) -> Any:
-        """:meth:`ExportedPolicy.describe`, its ``observes`` naming the law it corrects
-        and, for a law bound to the car, what that law knows."""
-        from hps_gym.controllers.residual import bound_to_car
-
-        d = super().describe()
-        law = self.residual_spec["law"]
-        text = f"{d.observes}; a residual over {self.law.base.label}"
-        if bound_to_car(law):
-            text += " (which reads the exact plant, axle and payload)"
-        return dataclasses.replace(d, observes=text)
-
-    def correction(self, observation: np.ndarray, episode_start: Any = None) -> np.ndarray:
-        """The network's correction in [-1, 1] (before ``scale``), (1,) or (n, 1); with
-        frame stacking the network sees the history, the law the current observation."""
-        return super().predict(observation, episode_start=episode_start)[0]
-
-    def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,
-                deterministic: bool = True) -> tuple[np.ndarray, None]:
-        """The law plus the scaled correction (SB3's signature, as :class:`ExportedPolicy`)."""
-        from hps_gym.controllers.residual import base_actions, residual_action
-
-        obs = np.asarray(observation)
-        single = obs.ndim == 1
-        batch = obs.reshape(1, -1) if single else obs
-        y = residual_action(base_actions(self.law.base, batch),
-                            self.correction(batch, episode_start), self.law.scale)
         return (y[0] if single else y), None
 
 
@@ -524,3 +449,6 @@ def load_pretrained(name: str | None = None) -> ExportedPolicy:
         if (candidate / "agent.yml").is_file():
             return load_exported(candidate)
     raise FileNotFoundError(f"no shipped agent {name!r}; available: {names}")
+
+
+from .residual_policy import ResidualExportedPolicy  # noqa: E402 - it subclasses ExportedPolicy

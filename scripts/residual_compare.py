@@ -63,8 +63,9 @@ class Recorder:
     def for_env(self, env: Any) -> Recorder:
         """The recorder of the agent bound to ``env``'s car (its ``for_env``), sharing
         this one's record."""
-        bind = getattr(self.agent, "for_env", None)
-        out = Recorder(bind(env) if callable(bind) else self.agent)
+        from hps_gym.analysis.candidates import bind
+
+        out = Recorder(bind(self.agent, env))
         out.sizes = self.sizes
         return out
 

@@ -30,7 +30,7 @@ import numpy as np
 
 from hps_gym.analysis.rollout import Policy
 
-__all__ = ["CandidateError", "load_candidate", "policy_from"]
+__all__ = ["CandidateError", "bind", "load_candidate", "policy_from"]
 
 CALLABLE_SPEC = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
 """``package.module:name``: a Python policy to import."""
@@ -124,12 +124,12 @@ def policy_from(obj: Any, name: str | None = None,
     label = str(name or getattr(obj, "name", None) or type(obj).__name__)
     observes = {k: v for k, v in kwargs.items() if k in OBSERVATION_KEYS}
     plants = getattr(obj, "plants", None)
-    return Policy(f"agent:{label}", f"agent {label}", lambda env, o=agent: _fresh(_bound(o, env)),
+    return Policy(f"agent:{label}", f"agent {label}", lambda env, o=agent: _fresh(bind(o, env)),
                   env_kwargs=observes, knows=knows, kind="agent", trained_payloads=payloads,
                   plants=None if plants is None else tuple(plants))
 
 
-def _bound(policy: Any, env: Any) -> Any:
+def bind(policy: Any, env: Any) -> Any:
     """The policy for the cars of ``env``: its ``for_env(env)`` when it has one (an agent
     whose base law reads the car's parameters, as a law built for that env does), else the
     policy itself (and for ``env=None``: unbound, for a caller that binds per car)."""

@@ -120,6 +120,7 @@ def run_agent(case: Case, policy: Any, passive_return: float | None = None) -> A
     Raises:
         SystemExit: The agent's env scores the passive strut differently.
     """
+    from hps_gym.analysis.candidates import bind
     from hps_gym.optimal.scenario import make_scenario, rollout
 
     sc = make_scenario(agent_kwargs(case, policy), case.road)
@@ -128,9 +129,7 @@ def run_agent(case: Case, policy: Any, passive_return: float | None = None) -> A
         if abs(j - passive_return) > 1e-9 * max(1.0, abs(passive_return)):
             raise SystemExit(f"{case.name}: the passive strut scores {j!r} in the env of "
                              f"{sc.env_kwargs}, not the scenario's {passive_return!r}")
-    bind = getattr(policy, "for_env", None)
-    if callable(bind):  # an agent over a law that reads the car: bound to this car
-        policy = bind(sc.env_kwargs)
+    policy = bind(policy, sc.env_kwargs)  # an agent over a law that reads the car
     if callable(getattr(policy, "reset", None)):
         policy.reset()  # an agent that keeps an observation history starts from rest
     return rollout(sc, policy=lambda obs: policy.predict(obs)[0])
