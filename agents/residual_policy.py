@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .pretrained import ExportedPolicy
+from .exported_policy import ExportedPolicy
 
 __all__ = ["ResidualExportedPolicy"]
 
