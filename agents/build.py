@@ -82,9 +82,10 @@ def make_vec_env(cfg: TrainConfig, seed: int, n_envs: int | None = None,
     per = max(1, n // len(variants))
     parts = [_one_vec_env(kw, per, kind or cfg.vec_env, cfg.env_id) for kw in variants]
     if cfg.residual:  # the law runs inside each variant's env, on its raw observations
-        from .residual import ResidualVecEnv, residual_law
+        from .residual import ResidualVecEnv
+        from .residual_policy import residual_law
 
-        parts = [ResidualVecEnv(p, residual_law(cfg.residual, kw))
+        parts = [ResidualVecEnv(p, residual_law(cfg.residual, kw, cfg.env_id))
                  for p, kw in zip(parts, variants)]
     venv = parts[0] if len(parts) == 1 else ConcatVecEnv(parts)
     venv = VecMonitor(venv)

@@ -29,6 +29,7 @@ from stable_baselines3 import TD3
 from stable_baselines3.common.utils import polyak_update
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
+from hps_gym import HALF_TRUCK_ENV_ID
 from hps_gym.controllers.residual import ResidualLaw, base_actions, residual_action
 
 __all__ = ["RESIDUAL_KEYS", "ResidualTD3", "ResidualVecEnv", "ScenarioLaws", "zero_last_layer"]
@@ -162,8 +163,8 @@ class ResidualTD3(TD3):
         self.logger.record("train/critic_loss", float(np.mean(critic_losses)))
 
 
-def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[str, Any]
-                   ) -> dict[str, Any]:
+def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[str, Any],
+                   env_id: str = "HPSQuarterCar-v0") -> dict[str, Any]:
     """Check a config's ``residual`` section and resolve the law's gains into it.
 
     Args:
@@ -171,6 +172,9 @@ def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[
         algo: The config's algorithm (``td3`` or ``sbx_td3``).
         plants: The plants trained on (exactly one: the gains are per plant).
         env_kwargs: Env keywords of one variant (the plant and observation).
+        env_id: The config's env; ``HPSHalfTruck-v0``: the law runs on each strut, its
+            gains (one set for both struts, as the half-truck's tuning has them) resolved
+            over the plant's quarter-car file.
 
     Returns:
         ``{law, scale, critic_warmup, gains}``, every gain of the law given explicitly (the
@@ -216,49 +220,58 @@ def check_residual(value: Any, algo: str, plants: set[str], env_kwargs: Mapping[
     gains = value.get("gains") or {}
     if not isinstance(gains, Mapping):
         raise ValueError(f"residual.gains={gains!r} must be a mapping")
+    env = {"plant": next(iter(plants))} if env_id == HALF_TRUCK_ENV_ID else dict(env_kwargs)
     return {"law": law, "scale": float(scale), "critic_warmup": int(warm), **extra,
-            "gains": resolved_gains(law, dict(env_kwargs), gains)}
+            "gains": resolved_gains(law, env, gains)}
 
 
 class ScenarioLaws:
     """A residual law on a batch whose rows are different cars (one per scenario).
 
-    A law bound to the car (:func:`hps_gym.controllers.residual.bound_to_car`) is built
-    once per distinct car of ``scenarios`` (:meth:`ResidualLaw.for_env`); each row's
-    base action is its own car's law. An on-off law acts on the whole batch at once.
+    A law bound to the car (:attr:`ResidualLaw.bound`) is built once per distinct car of
+    ``scenarios`` (:meth:`ResidualLaw.for_env`); each row's base action is its own car's
+    law. An on-off law acts on the whole batch at once.
 
     Args:
         law: The run's residual law (its correction unused).
         scenarios: Env keywords of each row, in order.
+        env_id: The scenarios' env (a half-truck's car is its pair of struts).
     """
 
-    def __init__(self, law: ResidualLaw, scenarios: list[Mapping[str, Any]]) -> None:
-        from hps_gym.controllers.residual import bound_to_car
-        from hps_gym.controllers.strut import find_config
-
+    def __init__(self, law: ResidualLaw, scenarios: list[Mapping[str, Any]],
+                 env_id: str = "HPSQuarterCar-v0") -> None:
         self.law = law
         self.groups: list[tuple[ResidualLaw, np.ndarray]] = []
-        if law.spec is not None and bound_to_car(law.spec["law"]):
+        if law.bound:
+            key = _car_key(env_id)
             cars: dict[Any, list[int]] = {}
             kws: dict[Any, Mapping[str, Any]] = {}
             for i, kw in enumerate(scenarios):
-                car = find_config(dict(kw)).car()
+                car = key(dict(kw))
                 cars.setdefault(car, []).append(i)
                 kws.setdefault(car, kw)
             self.groups = [(law.for_env(dict(kws[car])), np.asarray(rows))
                            for car, rows in cars.items()]
 
     def actions(self, raw: np.ndarray, corrections: np.ndarray) -> np.ndarray:
-        """``clip(law(raw) + scale * corrections, -1, 1)`` (n, 1), row by row's car."""
+        """``clip(law(raw) + scale * corrections, -1, 1)`` (n, n_valves), row by row's car."""
         if not self.groups:
             base = base_actions(self.law.base, raw)
         else:
-            base = np.empty(len(raw))
-            for law, rows in self.groups:
-                base[rows] = base_actions(law.base, raw[rows])
+            parts = [(rows, base_actions(law.base, raw[rows])) for law, rows in self.groups]
+            base = np.empty((len(raw), *parts[0][1].shape[1:]))
+            for rows, b in parts:
+                base[rows] = b
         return residual_action(base, corrections, self.law.scale)
 
 
-def residual_law(spec: Mapping[str, Any], env_kwargs: Mapping[str, Any]) -> ResidualLaw:
-    """The spec's law (no correction yet) for env keywords."""
-    return ResidualLaw.from_spec(spec, dict(env_kwargs))
+def _car_key(env_id: str) -> Any:
+    """Env keywords -> what the env's bound law is built from (equal keys, equal laws)."""
+    if env_id == HALF_TRUCK_ENV_ID:
+        from hps_gym.half_truck.controllers import car_key
+
+        return car_key
+    from hps_gym.controllers.strut import find_config
+
+    return lambda kw: find_config(kw).car()
+

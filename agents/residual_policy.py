@@ -3,7 +3,8 @@
 :class:`ResidualExportedPolicy` is what :func:`agents.pretrained.load_exported` returns for
 an ``agent.yml`` with a ``residual`` section (``agents.pretrained`` re-exports it). A law
 that reads the car's parameters (:func:`hps_gym.controllers.residual.bound_to_car`) is
-bound to each car the agent drives with :meth:`ResidualExportedPolicy.for_env`.
+bound to each car the agent drives with :meth:`ResidualExportedPolicy.for_env`, as is a
+half-truck agent's per-strut law (:func:`residual_law`).
 """
 
 from __future__ import annotations
@@ -17,7 +18,24 @@ import numpy as np
 
 from .exported_policy import ExportedPolicy
 
-__all__ = ["ResidualExportedPolicy"]
+__all__ = ["ResidualExportedPolicy", "residual_law"]
+
+
+def residual_law(spec: Mapping[str, Any], env: Any, env_id: str | None = None) -> Any:
+    """The residual spec's law (no correction yet) for an env or its keywords: the quarter
+    car's law (:meth:`hps_gym.controllers.residual.ResidualLaw.from_spec`), or for
+    ``HPSHalfTruck-v0`` the law on each strut
+    (:func:`hps_gym.half_truck.controllers.residual_over`)."""
+    from hps_gym import HALF_TRUCK_ENV_ID
+
+    env = dict(env) if isinstance(env, Mapping) else env
+    if env_id == HALF_TRUCK_ENV_ID:
+        from hps_gym.half_truck.controllers import residual_over
+
+        return residual_over(spec, env)
+    from hps_gym.controllers.residual import ResidualLaw
+
+    return ResidualLaw.from_spec(spec, env)
 
 
 class ResidualExportedPolicy(ExportedPolicy):
@@ -35,10 +53,8 @@ class ResidualExportedPolicy(ExportedPolicy):
 
     def __init__(self, *args: Any, residual: dict[str, Any], **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
-        from hps_gym.controllers.residual import ResidualLaw
-
         self.residual_spec = dict(residual)
-        self.law = ResidualLaw.from_spec(self.residual_spec, self.env_kwargs)
+        self.law = residual_law(self.residual_spec, self.env_kwargs, self.meta.get("env_id"))
 
     @property
     def plants(self) -> tuple[str, ...]:
@@ -47,13 +63,12 @@ class ResidualExportedPolicy(ExportedPolicy):
 
     def for_env(self, env: Any) -> ResidualExportedPolicy:
         """This agent driving the car of ``env``: a law bound to the car (skyhook,
-        groundhook, hybrid: :func:`hps_gym.controllers.residual.bound_to_car`) is rebuilt
-        for that car's parameters, with its gains and scale; the network is shared, the
-        observation history is the copy's own. An on-off base: the agent itself. Env
-        keywords (a mapping) are read over the agent's own (its plant and observation)."""
-        from hps_gym.controllers.residual import bound_to_car
-
-        if not bound_to_car(self.residual_spec["law"]):
+        groundhook, hybrid: :func:`hps_gym.controllers.residual.bound_to_car`; a
+        half-truck's per-strut law) is rebuilt for that car's parameters, with its gains
+        and scale; the network is shared, the observation history is the copy's own. An
+        on-off base: the agent itself. Env keywords (a mapping) are read over the agent's
+        own (its plant and observation)."""
+        if not self.law.bound:
             return self
         if isinstance(env, Mapping):
             env = {**self.env_kwargs, **env}
@@ -65,17 +80,15 @@ class ResidualExportedPolicy(ExportedPolicy):
     def describe(self) -> Any:
         """:meth:`ExportedPolicy.describe`, its ``observes`` naming the law it corrects
         and, for a law bound to the car, what that law knows."""
-        from hps_gym.controllers.residual import bound_to_car
-
         d = super().describe()
-        law = self.residual_spec["law"]
         text = f"{d.observes}; a residual over {self.law.base.label}"
-        if bound_to_car(law):
+        if self.law.bound:
             text += " (which reads the exact plant, axle and payload)"
         return dataclasses.replace(d, observes=text)
 
     def correction(self, observation: np.ndarray, episode_start: Any = None) -> np.ndarray:
-        """The network's correction in [-1, 1] (before ``scale``), (1,) or (n, 1); with
+        """The network's correction in [-1, 1] (before ``scale``), (n_valves,) or
+        (n, n_valves); with
         frame stacking the network sees the history, the law the current observation."""
         return super().predict(observation, episode_start=episode_start)[0]
 

@@ -307,9 +307,9 @@ def train(cfg: TrainConfig, run_dir: Path, resume: bool = False, progress: bool 
                                 best_reward=best0, on_validation=callbacks,
                                 echo=echo and not progress, env_id=cfg.env_id)
     if cfg.residual:
-        from .residual import residual_law
+        from .residual_policy import residual_law
 
-        callback.residual = residual_law(cfg.residual, shipped_env_kwargs(cfg))
+        callback.residual = residual_law(cfg.residual, shipped_env_kwargs(cfg), cfg.env_id)
     ckpt.callback = callback
     remaining = max(0, cfg.n_timesteps - done0)
     _sigterm_to_interrupt()

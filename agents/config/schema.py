@@ -136,7 +136,7 @@ class HalfTruckTrainConfig(TrainConfig):
     """A training config of HPSHalfTruck-v0: the same fields, ``env_kwargs`` and
     ``env_variants`` being keywords of :class:`hps_gym.half_truck.config.HalfTruckConfig`
     (``benchmark_env``: :func:`hps_gym.analysis.half_truck.scenarios.training_env_kwargs`;
-    ``eval.scenarios``: the half-truck's validation roads). No ``randomize`` and no
-    ``residual`` (quarter-car only)."""
+    ``eval.scenarios``: the half-truck's validation roads; ``residual``: a correction per
+    valve to a quarter-car law run on each strut). No ``randomize`` (quarter-car only)."""
 
     env_id: ClassVar[str] = HALF_TRUCK_ENV_ID

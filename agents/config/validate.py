@@ -40,7 +40,7 @@ HALF_TRUCK_EVAL_SCENARIOS = ("suite", "suite_paper", "suite_field")
 """The validation sets of a half-truck config: the half-truck's validation roads
 (:func:`hps_gym.analysis.half_truck.scenarios.validation`), both plants or one."""
 
-HALF_TRUCK_EXCLUDED = ("randomize", "residual")
+HALF_TRUCK_EXCLUDED = ("randomize",)
 """Keys a half-truck config may not set (quarter-car only)."""
 
 
@@ -114,7 +114,7 @@ def _check_residual(cfg: TrainConfig) -> dict[str, Any]:
     variants = variant_kwargs(cfg)
     plants = {v.get("plant", "paper") for v in variants}
     try:
-        return check_residual(cfg.residual, cfg.algo, plants, variants[0])
+        return check_residual(cfg.residual, cfg.algo, plants, variants[0], cfg.env_id)
     except ValueError as err:
         raise ConfigError(str(err)) from None
 

@@ -84,25 +84,29 @@ def resolved_gains(law: str, env: Any = None,
 
 
 def base_actions(base: Controller, obs: np.ndarray) -> np.ndarray:
-    """The law's normalised actions (N,) float64 for raw observations (N, n_obs).
+    """The law's normalised actions as float64 for raw observations (N, n_obs): (N,) for a
+    law of one valve, (N, n_valves) for a law of several (the half-truck's per-strut laws).
 
     The same value the law's ``predict`` returns (float32), as float64.
     """
     a, _ = base.predict(np.asarray(obs).reshape(len(obs), -1))
-    return np.asarray(a, dtype=np.float32).reshape(-1).astype(np.float64)
+    a = np.asarray(a, dtype=np.float32).reshape(len(obs), -1).astype(np.float64)
+    return a[:, 0] if a.shape[1] == 1 else a
 
 
 def residual_action(base: np.ndarray, residual: np.ndarray, scale: float) -> np.ndarray:
-    """``clip(base + scale * residual, -1, 1)`` as float32 (N, 1).
+    """``clip(base + scale * residual, -1, 1)`` as float32 (N, n_valves).
 
     Args:
-        base: The law's actions (N,) or (N, 1).
-        residual: The correction in [-1, 1], (N,) or (N, 1).
+        base: The law's actions (N,) or (N, n_valves).
+        residual: The correction in [-1, 1]: one per valve ((N,), (N, n_valves) or flat),
+            or one per car ((N,) or (N, 1)) for every valve.
         scale: The correction's full scale (action units).
     """
-    b = np.asarray(base, dtype=np.float64).reshape(-1)
-    r = np.asarray(residual, dtype=np.float64).reshape(-1)
-    return np.clip(b + float(scale) * r, -1.0, 1.0).astype(np.float32).reshape(-1, 1)
+    b = np.asarray(base, dtype=np.float64)
+    b = b.reshape(len(b), -1)
+    r = np.broadcast_to(np.asarray(residual, dtype=np.float64).reshape(len(b), -1), b.shape)
+    return np.clip(b + float(scale) * r, -1.0, 1.0).astype(np.float32)
 
 
 class ResidualLaw:
@@ -125,39 +129,62 @@ class ResidualLaw:
         self.spec: dict[str, Any] | None = None
         """``{law, scale, gains}`` when built by :meth:`from_spec` (what :meth:`for_env`
         rebuilds from)."""
+        self.make: Callable[..., Any] = make_controller
+        """``make(law, env, **gains)``: what builds the base for a car (:meth:`for_env`)."""
 
     @classmethod
     def from_spec(cls, spec: Mapping[str, Any], env: Any,
-                  residual: Callable[[np.ndarray], np.ndarray] | None = None) -> ResidualLaw:
+                  residual: Callable[[np.ndarray], np.ndarray] | None = None,
+                  make: Callable[..., Any] | None = None) -> ResidualLaw:
         """Build from a plain spec ``{law, scale, gains}`` for an env (keywords).
+
+        Args:
+            spec: The law's key, the correction's scale and the law's gains.
+            env: The env (or its keywords) the law drives.
+            residual: The correction (None: the law itself).
+            make: ``make(law, env, **gains)`` building the base law (default:
+                :func:`~hps_gym.controllers.registry.make_controller`, the quarter car's;
+                the half-truck's per-strut law: ``hps_gym.half_truck.controllers``). A base
+                built by another ``make`` is rebuilt for every car (:attr:`bound`).
 
         Raises:
             ValueError: an unknown base law (:func:`check_base`).
         """
         check_base(str(spec["law"]))
-        base = make_controller(str(spec["law"]), env, **dict(spec.get("gains") or {}))
+        make = make or make_controller
+        base = make(str(spec["law"]), env, **dict(spec.get("gains") or {}))
         law = cls(base, residual, float(spec["scale"]))
         law.spec = {"law": str(spec["law"]), "scale": float(spec["scale"]),
                     "gains": dict(spec.get("gains") or {})}
+        law.make = make
         return law
+
+    @property
+    def bound(self) -> bool:
+        """Whether :meth:`for_env` rebuilds the law for each car: a quarter-car law that
+        reads the car (:func:`bound_to_car`), or a base of another ``make``."""
+        return self.spec is not None and (self.make is not make_controller
+                                          or bound_to_car(self.spec["law"]))
 
     def for_env(self, env: Any) -> ResidualLaw:
         """The same law, gains, scale and correction, built for the car of ``env`` (an env,
-        vector env, EnvConfig or env keywords): a law bound to the car reads that car's
-        parameters (:func:`bound_to_car`); an on-off law is returned as it is."""
-        if self.spec is None or not bound_to_car(self.spec["law"]):
+        vector env, EnvConfig or env keywords) when it is :attr:`bound`; else this law."""
+        if not self.bound:
             return self
-        return ResidualLaw.from_spec(self.spec, env, self.residual)
+        assert self.spec is not None
+        return ResidualLaw.from_spec(self.spec, env, self.residual, self.make)
 
     def corrections(self, obs: np.ndarray) -> np.ndarray:
-        """The correction (N,) in [-1, 1] (zeros without a residual)."""
+        """The correction in [-1, 1], (N,) or flat (N * n_valves,) (zeros (N,) without a
+        residual)."""
         if self.residual is None:
             return np.zeros(len(obs))
         return np.asarray(self.residual(obs), dtype=np.float64).reshape(-1)
 
     def predict(self, observation: Any, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
-        """SB3-style: one observation (n_obs,) -> (1,), a batch (N, n_obs) -> (N, 1)."""
+        """SB3-style: one observation (n_obs,) -> (n_valves,), a batch (N, n_obs) ->
+        (N, n_valves)."""
         obs = np.asarray(observation)
         single = obs.ndim == 1
         batch = obs.reshape(1, -1) if single else obs

@@ -13,20 +13,26 @@ opens the rear valve by ``gain`` x |front deflection rate| / ``v_ref`` (clipped 
 so the rear strut is soft when the rear tire meets what made the front strut move
 fast, ``lookahead`` seconds ahead (the valve's lag and rate limit take about that long).
 Both follow SB3's ``predict`` protocol (actions (2,) or (N, 2), float32).
+
+:func:`residual_over` is a residual over a per-strut law
+(:class:`hps_gym.controllers.residual.ResidualLaw`, one correction per valve), rebuilt for
+each truck it drives (its plant and payload set each strut's quarter car).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
 
 from hps_gym.controllers import make_controller
+from hps_gym.controllers.residual import ResidualLaw
 from hps_gym.envs.config import EnvConfig
 from hps_gym.half_truck.config import HalfTruckConfig
 
-__all__ = ["FixedOpenings", "PerStrut", "WheelbasePreview", "find_half_config",
-           "quarter_car_config"]
+__all__ = ["FixedOpenings", "PerStrut", "WheelbasePreview", "car_key", "find_half_config",
+           "quarter_car_config", "residual_over"]
 
 N_SENSORS = 6
 """Entries of one strut's sensor block in the half-truck's observation."""
@@ -79,6 +85,11 @@ class PerStrut:
         self.laws = tuple(make_controller(key, quarter_car_config(self.config, axle), **kwargs)
                           for axle in ("front", "rear"))
 
+    @property
+    def label(self) -> str:
+        """The quarter-car law's label, "per strut"."""
+        return f"{self.laws[0].label} per strut"
+
     def actions(self, obs: np.ndarray) -> np.ndarray:
         """Normalised actions (N, 2) for a batch of half-truck observations (N, n_obs)."""
         out = np.empty((obs.shape[0], 2))
@@ -94,6 +105,27 @@ class PerStrut:
         single = obs.ndim == 1
         a = np.clip(self.actions(obs.reshape(-1, obs.shape[-1])), -1.0, 1.0).astype(np.float32)
         return (a[0] if single else a), state
+
+
+def car_key(env: Any) -> tuple[Any, Any]:
+    """The two struts' quarter-car parameters of ``env`` (``EnvConfig.car()`` of each):
+    what a per-strut law reads of the truck, equal for trucks whose laws are the same."""
+    config = find_half_config(env)
+    return tuple(quarter_car_config(config, axle).car() for axle in ("front", "rear"))
+
+
+def residual_over(spec: Mapping[str, Any], env: Any,
+                  residual: Callable[[np.ndarray], np.ndarray] | None = None) -> ResidualLaw:
+    """A residual over the per-strut law ``spec["law"]`` on the half-truck of ``env``:
+    ``clip(law(obs) + scale * r(obs), -1, 1)`` per valve, the law a :class:`PerStrut` with
+    ``spec["gains"]``; ``for_env`` rebuilds it for another truck (plant, payload).
+
+    Args:
+        spec: ``{law, scale, gains}`` (:meth:`ResidualLaw.from_spec`).
+        env: The half-truck env, its config or keywords.
+        residual: Raw observations (N, n_obs) -> corrections (N, 2); None: the law.
+    """
+    return ResidualLaw.from_spec(spec, env, residual, make=PerStrut)
 
 
 class WheelbasePreview(PerStrut):

@@ -107,12 +107,16 @@ def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = Non
     deterministic ``predict`` on the raw observations of an env that observes what it was
     trained to (``env_kwargs``: the agent's
     :data:`~hps_gym.analysis.half_truck.rollout.OBSERVATION_KEYS`; the reward, the truck
-    and the valve are the evaluation's).
+    and the valve are the evaluation's). An agent with ``for_env`` (a residual over a
+    per-strut law) is bound to each truck it drives
+    (:func:`hps_gym.analysis.candidates.bind`); one with ``plants`` (a plant's specialist)
+    has rows on those plants only (:func:`policies`).
 
     Args:
         spec: A shipped agent's name or an exported agent's folder.
         loaders: As :func:`load_agent`'s.
     """
+    from hps_gym.analysis.candidates import bind
     from hps_gym.analysis.half_truck.rollout import OBSERVATION_KEYS
 
     agent = load_agent(spec, loaders)
@@ -122,10 +126,14 @@ def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = Non
             if k in OBSERVATION_KEYS}
     what = "; ".join(f"{k} {v}" for k, v in seen.items())
     label = f"Agent {name} ({str(meta.get('algo', 'agent')).upper()})"
-    return Policy(f"{AGENT_PREFIX}{name}", label, lambda config: agent, env_kwargs=seen,
-                  knows="each strut's six sensors and the pitch rate" + (f"; {what}" if what
-                                                                         else ""),
-                  kind="agent", gains={})
+    plants = getattr(agent, "plants", None)
+    knows = "each strut's six sensors and the pitch rate" + (f"; {what}" if what else "")
+    law = getattr(getattr(agent, "law", None), "base", None)
+    if law is not None:
+        knows += f"; a residual over {law.label} (which reads the plant and payload)"
+    return Policy(f"{AGENT_PREFIX}{name}", label, lambda config: bind(agent, config),
+                  env_kwargs=seen, knows=knows, kind="agent", gains={},
+                  plants=tuple(plants) if plants is not None else None)
 
 
 def preview_key(base: str) -> str:
@@ -152,7 +160,8 @@ def policies(record: Mapping[str, Any], agents: Sequence[str] = (),
     """The rows of one plant, passive first: passive, the best fixed openings, each law
     per strut with its tuned gains, the wheelbase-preview law on the plant's best law
     (``Policy.best`` marks that law, chosen on the validation roads), then one row per
-    agent (:func:`agent_policy`).
+    agent made for the plant (:func:`agent_policy`; a specialist of another plant has
+    none).
 
     Args:
         record: The plant's tuning record (``laws``, ``best_law``, ``fixed``, ``preview``).
@@ -174,5 +183,5 @@ def policies(record: Mapping[str, Any], agents: Sequence[str] = (),
                        "as the base law, and the front strut's deflection rate where the "
                        "rear axle will be",
                        base=(base, record["laws"][base]["gains"]), row=preview_key(base)))
-    out += [agent_policy(spec, loaders) for spec in agents]
-    return out
+    agent_rows = [agent_policy(spec, loaders) for spec in agents]
+    return out + [p for p in agent_rows if p.plants is None or record["plant"] in p.plants]
