@@ -25,7 +25,8 @@ import yaml
 
 from hps_gym.bench.markdown import table
 
-__all__ = ["BEGIN", "END", "FAMILIES", "FAST_FIELD_RUNS", "FIELD_RUNS", "GROUPS", "SBX_RUNS",
+__all__ = ["BEGIN", "END", "FAMILIES", "FAST_FIELD_RUNS", "FAST_PAPER_HYBRID_RUNS", "FIELD_RUNS",
+           "GROUPS", "SBX_RUNS",
            "Group", "pick", "render", "splice"]
 
 BEGIN = "<!-- begin: SBX runs (python -m agents.v3_report --write docs/agents-v3.md) -->"
@@ -38,6 +39,9 @@ FIELD_RUNS = ("sbx-field-s0", "sbx-field-s1", "sbx-field-s2")
 """The residual runs of ``configs/v3/sbx_field`` (over the hybrid, on the field plant)."""
 FAST_FIELD_RUNS = ("fast-field-s0", "fast-field-s1", "fast-field-s2")
 """The runs of the quick field recipe ``configs/v3/fast_field`` (200k updates)."""
+FAST_PAPER_HYBRID_RUNS = ("fast-paper-hybrid-s0", "fast-paper-hybrid-s1", "fast-paper-hybrid-s2")
+"""The runs of ``configs/v3/fast_paper_hybrid`` (the quick field recipe, over the hybrid,
+on the paper plant), compared with the paper plant's best law and with their base."""
 FAMILIES = ("sine", "bump", "iso", "heldout", "all")
 """The evaluation suite's families, ``all`` last."""
 
@@ -57,7 +61,8 @@ class Group:
 GROUPS = (Group(SBX_RUNS, "paper", "mixed_sh_add", "Mixed SH-ADD"),
           Group(SCRATCH_RUNS, "paper", "mixed_sh_add", "Mixed SH-ADD"),
           Group(FIELD_RUNS, "field", "hybrid", "Hybrid SH-GH"),
-          Group(FAST_FIELD_RUNS, "field", "hybrid", "Hybrid SH-GH"))
+          Group(FAST_FIELD_RUNS, "field", "hybrid", "Hybrid SH-GH"),
+          Group(FAST_PAPER_HYBRID_RUNS, "paper", "mixed_sh_add", "Mixed SH-ADD"))
 """Every config the section reports, in order."""
 
 
@@ -112,10 +117,11 @@ def _run_rows(records: Path, runs: Sequence[str]) -> list[tuple[str, ...]]:
     return rows
 
 
-def _compare_rows(records: Path, runs: Sequence[str]) -> list[tuple[str, ...]]:
+def _compare_rows(records: Path, runs: Sequence[str], name: str = "compare_best.json"
+                  ) -> list[tuple[str, ...]]:
     rows = []
     for r in runs:
-        path = records / r / "compare_best.json"
+        path = records / r / name
         if not path.exists():
             continue
         c = json.loads(path.read_text())
@@ -131,6 +137,13 @@ def _compare_rows(records: Path, runs: Sequence[str]) -> list[tuple[str, ...]]:
                      " / ".join(_iv(by[k]) for k in ("sine", "bump", "ISO")),
                      f"{size['rms']:.3f} / {size['p95_abs']:.3f}" if size else "-"))
     return rows
+
+
+def _law_label(compare: Path) -> str:
+    """The name of the law a comparison file pairs the agent with."""
+    from hps_gym.controllers import make_controller
+
+    return make_controller(json.loads(compare.read_text())["law"], {}).label
 
 
 def _evaluation(records: Path, run: str) -> dict[str, dict[str, str]]:
@@ -205,6 +218,17 @@ def render(records: Path) -> str:
                     "residual RMS / 95th pct."),
                    [(r[0], g.label, *r[1:]) for g, _ in groups
                     for r in _compare_rows(records, g.runs)])
+    base = [r for g, _ in groups for r in _compare_rows(records, g.runs, "compare_base.json")]
+    if base:
+        parts += ["", "A residual over another law than the plant's best, paired with its own "
+                  "base on the same episodes (`compare_base.json`: `scripts/residual_compare.py "
+                  "--law <its base> --seeds 6`): what the correction adds to the law it "
+                  "corrects:", ""]
+        parts += table(("selected model", "its base", "selection seeds 0-1", "unseen seeds 2-5",
+                        "unseen, over seed means", "unseen by family: sine / bump / ISO",
+                        "residual RMS / 95th pct."),
+                       [(r[0], _law_label(records / r[0] / "compare_base.json"), *r[1:])
+                        for r in base])
     for plant in dict.fromkeys(g.plant for g, _ in groups):
         mine = [(g, c) for g, c in groups if g.plant == plant]
         law = mine[0][0]

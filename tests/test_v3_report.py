@@ -196,3 +196,30 @@ def test_the_pages_step_cost_of_the_shipped_agent_is_the_record() -> None:
             f"{f['compiled_us']['p99']:.2f} us; its numpy export p50 "
             f"{f['exported_us']['p50']:.2f} us") in text
     assert f["compiled_us"]["p99"] <= 20.0 and f["max_action_difference"] < 1e-6
+
+
+def test_the_pages_claims_about_the_paper_hybrid_recipe_hold() -> None:
+    import json
+
+    runs = v3_report.FAST_PAPER_HYBRID_RUNS
+    walls = [yaml.safe_load((RECORDS / r / "summary.yml").read_text())["wall_time_s"] / 60
+             for r in runs]
+    assert (f"{min(walls):.1f}", f"{max(walls):.1f}") == ("14.8", "15.2")
+    chosen = v3_report.pick(RECORDS, runs)
+    page = " ".join((ROOT / "docs" / "agents-v3.md").read_text().split())
+    base = json.loads((RECORDS / chosen / "compare_base.json").read_text())
+    best = json.loads((RECORDS / chosen / "compare_best.json").read_text())
+    assert base["law"] == "hybrid" and best["law"] == "mixed_sh_add"
+    up = base["unseen_seeds"]["paired_difference_over_episodes"]
+    down = best["unseen_seeds"]["paired_difference_over_episodes"]
+    assert f"the pick, {chosen}, is {v3_report._iv(up)} (n = {up['n']}) above the hybrid" in page
+    assert f"below Mixed SH-ADD, {v3_report._iv(down)} (n = {down['n']})" in page
+    for run in runs:
+        c = json.loads((RECORDS / run / "compare_best.json").read_text())
+        assert c["unseen_seeds"]["paired_difference_over_episodes"]["hi"] < 0.0, run
+    with open(RECORDS / chosen / "curves.csv", newline="") as fh:
+        step0 = float(next(csv.DictReader(fh))["val_objective"])
+    with open(RECORDS / "sbx-paper-s0" / "curves.csv", newline="") as fh:
+        law = float(next(csv.DictReader(fh))["val_objective"])
+    assert f"{law - step0:.2f} points below Mixed SH-ADD on validation ({step0:+.2f} against " \
+           f"{law:+.2f})" in page
