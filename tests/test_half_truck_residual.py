@@ -88,16 +88,17 @@ def test_validation_rows_each_run_their_own_trucks_law() -> None:
         assert np.array_equal(got[i:i + 1], want)
 
 
-def test_config_is_the_half_trucks_tuned_best_law() -> None:
+@pytest.mark.parametrize("plant", ["paper", "field"])
+def test_config_is_the_half_trucks_tuned_best_law(plant) -> None:
     from agents.config import load_config
 
-    cfg = load_config("half_truck/residual_paper")
+    cfg = load_config(f"half_truck/residual_{plant}")
     record = json.loads((ROOT / "docs/evaluation/half_truck/run.json").read_text())
-    paper = record["tuning"]["paper"]
-    assert cfg.residual["law"] == paper["best_law"]
-    assert cfg.residual["gains"] == paper["laws"][paper["best_law"]]["gains"]
-    assert {v["plant"] for v in cfg.env_variants} == {"paper"}
-    assert cfg.eval["scenarios"] == "suite_paper"
+    tuned = record["tuning"][plant]
+    assert cfg.residual["law"] == tuned["best_law"]
+    assert cfg.residual["gains"] == tuned["laws"][tuned["best_law"]]["gains"]
+    assert {v["plant"] for v in cfg.env_variants} == {plant}
+    assert cfg.eval["scenarios"] == f"suite_{plant}"
 
 
 def test_a_half_truck_residual_config_is_checked() -> None:
