@@ -4,7 +4,9 @@
 # openings; docs/evaluation/half_truck/run.json, tuning.field.laws.mixed_sh_add, chosen on
 # the training roads; checked by tests/test_half_truck_residual.py). With the law at the
 # valve's end openings, a correction of scale 0.5 can move it inward only: the residual
-# learns where to soften the switching. Everything else is residual_paper's.
+# learns where to soften the switching. The actor's pull toward the law is
+# configs/half_truck/residual_paper_l2.yml's (actor_l2 0.02; the paper plant runs both).
+# Everything else is residual_paper's.
 #   hps-gym train --config half_truck/residual_field --seed 0 --out runs/ht-residual-field-s0
 HPSHalfTruck-v0:
   algo: sbx_td3
@@ -16,7 +18,7 @@ HPSHalfTruck-v0:
   env_kwargs:
     wheelbase_preview: [0.03, 0.1, 0.2]
     strut_pressure: true
-  residual: {law: mixed_sh_add, scale: 0.5, critic_warmup: 20000, actor_l2: 0.2,
+  residual: {law: mixed_sh_add, scale: 0.5, critic_warmup: 20000, actor_l2: 0.02,
              actor_lr_factor: 0.3,
              gains: {crossover_hz: 1.4399, on_action: -1.0, off_action: 1.0}}
   policy: MlpPolicy
