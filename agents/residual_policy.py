@@ -88,8 +88,8 @@ class ResidualExportedPolicy(ExportedPolicy):
 
     def correction(self, observation: np.ndarray, episode_start: Any = None) -> np.ndarray:
         """The network's correction in [-1, 1] (before ``scale``), (n_valves,) or
-        (n, n_valves); with
-        frame stacking the network sees the history, the law the current observation."""
+        (n, n_valves); with frame stacking the network sees the history, the law the
+        current observation."""
         return super().predict(observation, episode_start=episode_start)[0]
 
     def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,

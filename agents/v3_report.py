@@ -27,7 +27,7 @@ from hps_gym.bench.markdown import table
 
 __all__ = ["BEGIN", "END", "FAMILIES", "FAST_FIELD_RUNS", "FAST_PAPER_HYBRID_RUNS", "FIELD_RUNS",
            "GROUPS", "SBX_RUNS",
-           "Group", "pick", "render", "splice"]
+           "Group", "pick", "render", "run_rows", "splice"]
 
 BEGIN = "<!-- begin: SBX runs (python -m agents.v3_report --write docs/agents-v3.md) -->"
 END = "<!-- end: SBX runs -->"
@@ -101,7 +101,9 @@ def _rate_table(rate: dict[str, Any]) -> list[str]:
                     f"({rate['rounds']} rounds of {rate['steps']:,} env steps each; medians)."]
 
 
-def _run_rows(records: Path, runs: Sequence[str]) -> list[tuple[str, ...]]:
+def run_rows(records: Path, runs: Sequence[str]) -> list[tuple[str, ...]]:
+    """One row per run with a ``summary.yml``: steps, updates, wall time [min], updates/s,
+    update-to-data ratio, validation objective at step 0, best (its step) and final."""
     rows = []
     for r in runs:
         folder = records / r
@@ -207,7 +209,7 @@ def render(records: Path) -> str:
               "or `suite_field`; a residual run's step 0 is the untrained residual, i.e. the "
               "law; a from-scratch run's step 0 is its untrained actor):", ""]
     parts += table(("run", "steps", "updates", "wall [min]", "updates/s", "UTD",
-                    "step 0", "best (step)", "final"), _run_rows(records, every))
+                    "step 0", "best (step)", "final"), run_rows(records, every))
     picks = "; ".join(f"**{c}** of {', '.join(g.runs)}" for g, c in groups)
     parts += ["", f"Selection rule (per config, the highest best validation objective of its "
               f"seeds): {picks}.", "",
@@ -244,16 +246,16 @@ def render(records: Path) -> str:
     return "\n".join(parts)
 
 
-def splice(text: str, section: str) -> str:
-    """``text`` with its marked section replaced by ``section``.
+def splice(text: str, section: str, begin: str = BEGIN, end: str = END) -> str:
+    """``text`` with its section marked by ``begin`` and ``end`` replaced by ``section``.
 
     Raises:
         ValueError: the page has no marked section.
     """
-    i, j = text.find(BEGIN), text.find(END)
+    i, j = text.find(begin), text.find(end)
     if i < 0 or j < i:
-        raise ValueError(f"no section between {BEGIN!r} and {END!r}")
-    return text[:i] + section + text[j + len(END):]
+        raise ValueError(f"no section between {begin!r} and {end!r}")
+    return text[:i] + section + text[j + len(end):]
 
 
 def main(argv: list[str] | None = None) -> int:

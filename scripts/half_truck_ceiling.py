@@ -8,6 +8,7 @@ Writes the record (JSON) and its table (the same name, ``.md``):
 
 ``--add-road-models`` runs only the MPC rows with the AR(2) road model on the episodes of
 the record at ``--out`` and adds them to it (minutes; the ceiling is not solved again).
+``--add-agents NAME,...`` adds the half-truck agents' rows the same way (seconds).
 """
 
 import argparse
@@ -17,7 +18,12 @@ from pathlib import Path
 
 from hps_gym.analysis.processes import job_count
 from hps_gym.files import write_atomic
-from hps_gym.optimal.study.half_truck_ceiling import add_road_models, measure, render
+from hps_gym.optimal.study.half_truck_ceiling import (
+    add_agents,
+    add_road_models,
+    measure,
+    render,
+)
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(prog="python scripts/half_truck_ceiling.py")
@@ -27,9 +33,14 @@ if __name__ == "__main__":
     ap.add_argument("--plants", default="paper,field")
     ap.add_argument("--add-road-models", action="store_true",
                     help="add the AR(2) road model's MPC rows to the record at --out")
+    ap.add_argument("--add-agents", metavar="NAME,...",
+                    help="add these half-truck agents' rows to the record at --out")
     args = ap.parse_args()
     command = " ".join(["python scripts/half_truck_ceiling.py", *sys.argv[1:]])
-    if args.add_road_models:
+    if args.add_agents:
+        specs = [s.strip() for s in args.add_agents.split(",") if s.strip()]
+        record = add_agents(json.loads(args.out.read_text()), specs, command)
+    elif args.add_road_models:
         record = add_road_models(json.loads(args.out.read_text()), command)
     elif args.gains is None:
         ap.error("--gains is needed to run the study (or --add-road-models)")

@@ -77,3 +77,22 @@ def test_job_refuses_a_quarter_car_agent_before_tuning():
 
     with pytest.raises(ValueError, match="not trained on HPSHalfTruck-v0"):
         job.main(["--agent", str(PRETRAINED_DIR / "td3"), "--plants", "paper", "--quiet"])
+
+
+def test_agent_is_paired_with_the_wheelbase_preview_law_too():
+    run = json.loads((ROOT / "docs/evaluation/half_truck/run.json").read_text())
+    record = run["tuning"]["paper"]
+    key, base = run["preview"]["paper"]
+    pols = [p for p in policies.policies(record, [str(AGENT)], _loaders())
+            if p.key in ("passive", base, key) or p.kind == "agent"]
+    scen = [dataclasses.replace(s, duration=4.0, warmup=1.0) for s in
+            scenarios.evaluation(1) if s.family == "bump" and s.load == "full"]
+    rows = ht_rollout.run(pols, scen, "paper", progress=False)
+    table = {(r["controller"], r["family"]): r for r in tables.summary_rows(rows)}
+    comps = tables.comparison_rows(rows, {"paper": pols}, {"paper": (key, base)})
+    mine = {(c["family"], c["metric"]): c for c in comps
+            if c["controller"] == "agent:half-truck-td3" and c["versus"] == key}
+    assert set(mine) == {(f, m) for f in ("bump", "all") for m, *_ in tables.AGENT_METRICS}
+    want = table[("agent:half-truck-td3", "bump")]["objective"] - table[(key, "bump")]["objective"]
+    assert mine[("bump", "objective")]["difference"] == pytest.approx(want, abs=1e-6)
+    assert mine[("bump", "objective")]["n"] == len({s.seed for s in scen})  # road seeds

@@ -265,5 +265,36 @@ def test_the_committed_ceiling_study_is_its_record_rendered():
     cols = columns(record["rows"])
     assert set(AR_ROWS) <= set(cols)
     for row in record["rows"]:
-        assert row["ceiling"] >= max(row[k] for k in cols[:-1]) - 1e-9
+        assert row["ceiling"] >= max(row[k] for k in cols[:-1] if k in row) - 1e-9
         assert closed(row, "ceiling") == pytest.approx(1.0)
+
+
+def test_agent_rows_are_added_on_their_plants_and_read_na_elsewhere():
+    import json
+    from pathlib import Path
+
+    from agents.pretrained import load
+    from hps_gym.analysis.half_truck import policies
+    from hps_gym.optimal import half_truck_ceiling as hc
+    from hps_gym.optimal.study import half_truck_ceiling as study
+
+    root = Path(__file__).resolve().parents[1]
+    record = json.loads((root / "docs" / "optimal" / "half_truck_ceiling.json").read_text())
+    first = next(r for r in record["rows"] if r["plant"] == "paper")
+    small = {**record, "rows": [first], "added": []}
+    agent = str(root / "agents" / "pretrained" / "half-truck-td3")
+    out = study.add_agents(small, [agent], "cmd", [load])
+    row = out["rows"][0]
+    pol = policies.agent_policy(agent, [load])
+    road = dict(next(rd for name, rd, _ in study.EPISODES if name == first["episode"]))
+    kw = {"plant": "paper", "load": first["load"], "duration": first["duration"],
+          "wheelbase_preview": study.WHEELBASE_PREVIEW, **pol.env_kwargs}
+    want = hc.closed_loop(kw, road, 0, lambda e: pol.make(e.unwrapped.config))[1]
+    assert row["agent:half-truck-td3"] == want
+    cols = study.columns(out["rows"])
+    assert cols[cols.index("law_wheelbase") + 1] == "agent:half-truck-td3"
+    assert out["added"][-1]["kind"] == "agents"
+    other = {**first, "plant": "field"}
+    text = study.render({**out, "rows": [row, other]})
+    assert "| field | " + first["episode"] in text and "| n/a |" in text
+    assert "| field | agent:half-truck-td3 |" not in text

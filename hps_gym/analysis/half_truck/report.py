@@ -78,7 +78,8 @@ def _controllers(run: Mapping[str, Any]) -> list[str]:
         items.append((run["preview"][plant][0], run["labels"][plant][run["preview"][plant][0]],
                       pv["gains"], pv["objective"], pv["validation_objective"]))
         for key, label in (run.get("agents") or {}).items():
-            items.append((key, label, {}, None, None))
+            if key in run["labels"][plant]:  # a specialist has rows on its plant only
+                items.append((key, label, {}, None, None))
         for key, label, gains, train, val in items:
             body.append([plant, f"`{key}`", label, _gains(gains),
                          "-" if train is None else f"{train:+.2f}",
@@ -118,7 +119,8 @@ def _agents_paragraph(run: Mapping[str, Any]) -> list[str]:
             "runs deterministically in an env that observes what it was trained to (the "
             "reward, truck and valve are the evaluation's); its rows are paired with the "
             "others' by road and seed, and `comparisons.csv` holds it against the best "
-            "law.", ""]
+            "law and against the wheelbase-preview law. A plant's specialist (a residual "
+            "over that plant's law) has rows on that plant only.", ""]
 
 
 def _frontier_paragraph(run: Mapping[str, Any]) -> list[str]:
@@ -285,8 +287,14 @@ def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[st
                 f"{run['labels'][plant][key]} against {run['labels'][plant][base]}, paired "
                 "differences (objectives in % points, higher is better; the others in % of "
                 "the law without preview, lower is better):", "",
-                *_preview_lines(comparisons, plant, key, base, labels), "",
-                "### Highest objective per family", ""]
+                *_preview_lines(comparisons, plant, key, base, labels), ""]
+        for agent in (a for a in (run.get("agents") or {}) if a in run["labels"][plant]):
+            out += [f"### {run['labels'][plant][agent]} against the wheelbase-preview law", "",
+                    f"{run['labels'][plant][agent]} against {run['labels'][plant][key]} "
+                    "(which uses the front axle's measurement too), paired differences in % "
+                    "points, higher is better:", "",
+                    *_preview_lines(comparisons, plant, agent, key, labels), ""]
+        out += ["### Highest objective per family", ""]
         best = run["tuning"][plant]["best_law"]
         for fam in FAMILY_ORDER:
             if any(r["plant"] == plant and r["family"] == fam for r in summary):

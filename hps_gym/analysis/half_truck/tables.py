@@ -24,10 +24,12 @@ from typing import Any
 from hps_gym.analysis import statistics as st
 from hps_gym.analysis import summary as qs
 from hps_gym.analysis.findings import comparisons as qc_comparisons
+from hps_gym.analysis.half_truck.policies import AGENT_PREFIX
 from hps_gym.analysis.phrases import verdict
 from hps_gym.analysis.suite import FAMILIES
 
-__all__ = ["COMPARISON_COLUMNS", "EXTRA_COLUMNS", "PREVIEW_METRICS", "SUMMARY_COLUMNS",
+__all__ = ["AGENT_METRICS", "COMPARISON_COLUMNS", "EXTRA_COLUMNS", "PREVIEW_METRICS",
+           "SUMMARY_COLUMNS",
            "WITHHELD", "apply_sign_rule", "comparison_rows", "rear_objective_pair",
            "summary_columns", "summary_rows"]
 
@@ -71,6 +73,9 @@ PREVIEW_METRICS: tuple[tuple[str, str, str], ...] = (
 """(metric, unit, better) of the preview comparison: the objective and the rear axle's
 objective as paired differences [% points], the others as paired % changes (geometric
 means) of the preview law against its base law."""
+AGENT_METRICS = PREVIEW_METRICS[:2]
+"""What an agent is paired with the preview law on: the whole truck's and the rear axle's
+objective [% points]."""
 
 
 def rear_return(r: Row) -> float:
@@ -152,6 +157,23 @@ def apply_sign_rule(comparisons: list[dict[str, Any]]) -> None:
             r["verdict"] = WITHHELD
 
 
+def _paired(rows: Sequence[Row], plant: str, a: str, b: str,
+            metrics: Sequence[tuple[str, str, str]]) -> list[dict[str, Any]]:
+    """Controller a against b on one plant's rows, per family and ``all``, on ``metrics``."""
+    out = []
+    fams = qs.family_cases(rows)
+    for fam in fams:
+        cases = qs.strata(fams, fam)
+        for metric, unit, better in metrics:
+            d = preview_difference(rows, a, b, metric, cases)
+            word = verdict(d if better == "higher" else _lower_is_better(d))
+            out.append({"plant": plant, "family": fam, "controller": a, "versus": b,
+                        "metric": metric, "unit": unit, "difference": d.mean,
+                        "difference_lo": d.low, "difference_hi": d.high, "n": d.n,
+                        "verdict": word})
+    return out
+
+
 def comparison_rows(rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
                     preview: Mapping[str, tuple[str, str]]) -> list[dict[str, Any]]:
     """The rows of ``comparisons.csv`` (:data:`COMPARISON_COLUMNS`).
@@ -159,21 +181,18 @@ def comparison_rows(rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
     Args:
         rows: Episode rows of every plant.
         policies: Plant -> its policies (``best`` marks the best law).
-        preview: Plant -> (the preview law's key, its base law's key).
+        preview: Plant -> (the preview law's key, its base law's key). Each agent
+            (``agent:<name>``) of a plant is also paired with that plant's preview law on
+            :data:`AGENT_METRICS`: the law that uses the wheelbase preview too.
     """
     out = [{**r, "metric": "objective", "unit": "% points"}
            for r in qc_comparisons(rows, policies)]
     for plant, (a, b) in preview.items():
         prow = [r for r in rows if r["plant"] == plant]
-        fams = qs.family_cases(prow)
-        for fam in fams:
-            cases = qs.strata(fams, fam)
-            for metric, unit, better in PREVIEW_METRICS:
-                d = preview_difference(prow, a, b, metric, cases)
-                word = verdict(d if better == "higher" else _lower_is_better(d))
-                out.append({"plant": plant, "family": fam, "controller": a, "versus": b,
-                            "metric": metric, "unit": unit, "difference": d.mean,
-                            "difference_lo": d.low, "difference_hi": d.high, "n": d.n,
-                            "verdict": word})
+        out += _paired(prow, plant, a, b, PREVIEW_METRICS)
+        agents = dict.fromkeys(r["controller"] for r in prow
+                               if str(r["controller"]).startswith(AGENT_PREFIX))
+        for agent in agents:
+            out += _paired(prow, plant, agent, a, AGENT_METRICS)
     apply_sign_rule(out)
     return out

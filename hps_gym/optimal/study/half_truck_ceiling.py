@@ -12,6 +12,10 @@ the full-preview MPC's commands). The headroom a controller closes is
 
     NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 python scripts/half_truck_ceiling.py \\
         --gains docs/evaluation/half_truck/run.json --out docs/optimal/half_truck_ceiling.json
+
+Rows added to a record later (the ceiling is not solved again): the MPC with an AR(2) road
+model (:func:`add_road_models`) and the half-truck agents (:func:`add_agents`, a row
+``agent:<name>`` on the episodes of the plants each agent is made for).
 """
 
 from __future__ import annotations
@@ -23,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["AR_ROWS", "CONTROLLERS", "EPISODES", "LOADS", "add_road_models", "closed",
-           "columns", "render", "run_plant"]
+__all__ = ["AR_ROWS", "CONTROLLERS", "EPISODES", "LOADS", "add_agents", "add_road_models",
+           "closed", "columns", "render", "run_plant"]
 
 EPISODES: tuple[tuple[str, dict[str, Any], float], ...] = (
     ("bump 8 m/s", {"type": "half_sine", "height": 0.1, "length": 1.0, "speed": 8.0,
@@ -144,13 +148,49 @@ def add_road_models(record: Mapping[str, Any], command: str) -> dict[str, Any]:
     return {**record, "rows": rows, "added": added}
 
 
+def add_agents(record: Mapping[str, Any], specs: Sequence[str], command: str,
+               loaders: Sequence[Any] | None = None) -> dict[str, Any]:
+    """``record`` with a row ``agent:<name>`` per half-truck agent on each episode of the
+    plants it is made for (its ``plants``; every plant without one), the agent bound to the
+    episode's truck and observing what it was trained to
+    (:func:`hps_gym.analysis.half_truck.policies.agent_policy`); the ceiling is not solved
+    again. ``command`` is kept in the ``added`` list with its wall time and load."""
+    from hps_gym.analysis.half_truck import policies
+    from hps_gym.optimal import half_truck_ceiling as hc
+
+    pols = [policies.agent_policy(spec, loaders) for spec in specs]
+    episodes = {name: road for name, road, _ in EPISODES}
+    load = round(os.getloadavg()[0], 2)
+    t0 = time.perf_counter()
+    rows = []
+    for r in record["rows"]:
+        out = dict(r)
+        for pol in pols:
+            if pol.plants is not None and r["plant"] not in pol.plants:
+                continue
+            kw = {**_env_kwargs(r["plant"], r["load"], r["duration"]), **pol.env_kwargs}
+            out[pol.key] = hc.closed_loop(kw, episodes[r["episode"]], 0,
+                                          lambda e, pol=pol: pol.make(e.unwrapped.config))[1]
+        rows.append(out)
+    added = [*record.get("added", []), {"command": command, "rows": [p.key for p in pols],
+             "kind": "agents", "wall_time_s": round(time.perf_counter() - t0, 1),
+             "load_average_start": load}]
+    return {**record, "rows": rows, "added": added}
+
+
+
+
+
 def columns(rows: Sequence[Mapping[str, Any]]) -> tuple[str, ...]:
     """:data:`CONTROLLERS` with the :data:`AR_ROWS` the rows have, each after its
-    held-flat row."""
+    held-flat row, and the agents any row has after the laws."""
     out: list[str] = []
+    agents = sorted({k for r in rows for k in r if k.startswith("agent:")})
     for key in CONTROLLERS:
         out.append(key)
         out += [k for k, p in AR_ROWS.items() if key == f"mpc_{p}" and all(k in r for r in rows)]
+        if key == "law_wheelbase":
+            out += agents
     return tuple(out)
 
 
@@ -184,13 +224,14 @@ def render(record: Mapping[str, Any]) -> str:
     ]
     for r in rows:
         lines.append("| " + " | ".join([r["plant"], r["episode"], r["load"],
-                                        *(f"{r[k]:.2f}" for k in cols)]) + " |")
+                                        *(f"{r[k]:.2f}" if k in r else "n/a" for k in cols)])
+                     + " |")
     lines += ["", "**Headroom closed** beyond the best fixed pair, (R - R_fixed) / "
               "(R_ceiling - R_fixed), mean over the episodes with its range (n episodes):",
               "", "| plant | controller | mean | min | max | n |", "|---|---|---|---|---|---|"]
     for plant in sorted({r["plant"] for r in rows}, key=["paper", "field"].index):
         prow = [r for r in rows if r["plant"] == plant]
-        for key in cols[2:-1]:
+        for key in (k for k in cols[2:-1] if all(k in r for r in prow)):
             v = np.array([closed(r, key) for r in prow])
             v = v[np.isfinite(v)]
             lines.append(f"| {plant} | {key} | {v.mean():+.2f} | {v.min():+.2f} | "
@@ -212,6 +253,14 @@ def _added(record: Mapping[str, Any]) -> list[str]:
     """The paragraph on the rows added to the record after its run."""
     out = []
     for a in record.get("added", []):
+        if a.get("kind") == "agents":
+            out += [f"Rows {', '.join(f'`{k}`' for k in a['rows'])} (half-truck agents, each "
+                    "on the episodes of the plants it is made for, n/a elsewhere, bound to "
+                    "each episode's truck and observing what it was trained to) were added "
+                    f"by `{a['command']}` ({a['wall_time_s']:.0f} s wall time, load average "
+                    f"{a['load_average_start']} at its start); the ceiling was not solved "
+                    "again.", ""]
+            continue
         out += [f"Rows {', '.join(f'`{k}`' for k in a['rows'])} (the MPC predicting the road "
                 "its preview does not give by AR(2) from the road driven, "
                 "`hps_gym.optimal.road_prediction.AR_ROAD`; on these episodes from rest it "
