@@ -15,14 +15,15 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from hps_gym.bench.markdown import table
 
-from .v3_report import pick, run_rows, splice
+from .v3_report import pick, run_rows, update
 
 __all__ = ["BEGIN", "END", "FAMILIES", "GROUPS", "comparisons", "render"]
 
@@ -37,6 +38,7 @@ GROUPS: dict[str, tuple[tuple[str, ...], str]] = {
 ``residual_paper_l2`` and ``residual_field``, three seeds each; the name its pick ships
 under in ``agents/pretrained/``). The pick is chosen among all of a plant's runs."""
 FAMILIES = ("sine", "bump", "iso", "heldout", "all")
+ENV = "HPSHalfTruck-v0"
 
 
 def comparisons(path: Path, agent: str, plant: str
@@ -54,6 +56,15 @@ def _config_name(folder: Path) -> str:
     """The ``--config`` of a run's ``command.txt``."""
     words = (folder / "command.txt").read_text().split()
     return words[words.index("--config") + 1]
+
+
+def _steps(folder: Path) -> tuple[int, int]:
+    """(env steps the run made, its shipped config's ``n_timesteps``: a run resumed to
+    export where it was stopped records the steps it made as its own budget)."""
+    from .config import load_config
+
+    summary = yaml.safe_load((folder / "summary.yml").read_text())
+    return int(summary["num_timesteps"]), int(load_config(_config_name(folder)).n_timesteps)
 
 
 def _cell(row: Mapping[str, str] | None) -> str:
@@ -98,8 +109,16 @@ def _plant(records: Path, evaluation: Path, run: Mapping[str, Any], plant: str) 
     parts += table(("run", "steps", "updates", "wall [min]", "updates/s", "UTD", "step 0",
                     "best (step)", "final"), run_rows(records, present))
     chosen = pick(records, present)
-    parts += ["", f"The laws on the same validation roads (`run.json`): {labels[best]} "
-              f"{tuning['laws'][best]['validation_objective']:+.2f}, {labels[preview]} "
+    short = [f"{r} at {n:,} of {m:,}" for r in present
+             if (n := _steps(records / r)[0]) < (m := _steps(records / r)[1])]
+    if short:
+        parts += ["", f"Stopped before the config's budget (steps): {'; '.join(short)}."]
+    base = {str(yaml.safe_load((records / r / "config.yml").read_text())[ENV]["residual"]["law"])
+            for r in present}
+    parts += ["", f"Step 0 is the base law ({', '.join(f'`{b}`' for b in sorted(base))} per "
+              "strut with the config's gains). The committed report's laws on the same "
+              f"validation roads (`run.json`): the best law, {labels[best]}, "
+              f"{tuning['laws'][best]['validation_objective']:+.2f}; {labels[preview]} "
               f"{tuning['preview']['validation_objective']:+.2f}.", "",
               f"Selection rule (fixed before any evaluation: the highest best validation "
               f"objective of the plant's runs): **{chosen}** of {', '.join(present)}, shipped as "
@@ -147,16 +166,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--records", type=Path, default=Path("docs/agents/half_truck/records"))
     p.add_argument("--evaluation", type=Path, default=Path("docs/evaluation/half_truck"))
     args: Any = p.parse_args(argv)
-    page = args.write or args.check
-    text = page.read_text()
-    new = splice(text, render(args.records, args.evaluation), BEGIN, END)
-    if args.check:
-        if new != text:
-            print(f"{page}: the residual section is stale; rerun with --write", file=sys.stderr)
-            return 1
-        return 0
-    page.write_text(new)
-    return 0
+    return update(args.write or args.check, render(args.records, args.evaluation),
+                  bool(args.check), BEGIN, END)
 
 
 if __name__ == "__main__":

@@ -27,7 +27,7 @@ from hps_gym.bench.markdown import table
 
 __all__ = ["BEGIN", "END", "FAMILIES", "FAST_FIELD_RUNS", "FAST_PAPER_HYBRID_RUNS", "FIELD_RUNS",
            "GROUPS", "SBX_RUNS",
-           "Group", "pick", "render", "run_rows", "splice"]
+           "Group", "pick", "render", "run_rows", "splice", "update"]
 
 BEGIN = "<!-- begin: SBX runs (python -m agents.v3_report --write docs/agents-v3.md) -->"
 END = "<!-- end: SBX runs -->"
@@ -266,12 +266,18 @@ def main(argv: list[str] | None = None) -> int:
     g.add_argument("--check", type=Path)
     p.add_argument("--records", type=Path, default=Path("docs/agents/v3/records"))
     args = p.parse_args(argv)
-    page = args.write or args.check
+    return update(args.write or args.check, render(args.records), bool(args.check))
+
+
+def update(page: Path, section: str, check: bool, begin: str = BEGIN, end: str = END) -> int:
+    """Write ``section`` into ``page`` between the markers (0), or with ``check`` only
+    compare: 1 (and a message) if the page's section differs."""
     text = page.read_text()
-    new = splice(text, render(args.records))
-    if args.check:
+    new = splice(text, section, begin, end)
+    if check:
         if new != text:
-            print(f"{page}: the SBX section is stale; rerun with --write", file=sys.stderr)
+            print(f"{page}: the generated section is stale; rerun with --write",
+                  file=sys.stderr)
             return 1
         return 0
     page.write_text(new)

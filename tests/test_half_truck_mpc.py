@@ -280,7 +280,8 @@ def test_agent_rows_are_added_on_their_plants_and_read_na_elsewhere():
 
     root = Path(__file__).resolve().parents[1]
     record = json.loads((root / "docs" / "optimal" / "half_truck_ceiling.json").read_text())
-    first = next(r for r in record["rows"] if r["plant"] == "paper")
+    first = {k: v for k, v in next(r for r in record["rows"] if r["plant"] == "paper").items()
+             if not k.startswith("agent:")}
     small = {**record, "rows": [first], "added": []}
     agent = str(root / "agents" / "pretrained" / "half-truck-td3")
     out = study.add_agents(small, [agent], "cmd", [load])

@@ -88,17 +88,28 @@ def test_validation_rows_each_run_their_own_trucks_law() -> None:
         assert np.array_equal(got[i:i + 1], want)
 
 
-@pytest.mark.parametrize("plant", ["paper", "field"])
-def test_config_is_the_half_trucks_tuned_best_law(plant) -> None:
+@pytest.mark.parametrize("name", ["residual_paper", "residual_paper_l2", "residual_field"])
+def test_config_is_a_tuned_half_truck_law_and_what_its_runs_used(name) -> None:
+    import yaml
+
     from agents.config import load_config
 
-    cfg = load_config(f"half_truck/residual_{plant}")
+    cfg = load_config(f"half_truck/{name}")
+    plant = "field" if name.endswith("field") else "paper"
     record = json.loads((ROOT / "docs/evaluation/half_truck/run.json").read_text())
     tuned = record["tuning"][plant]
-    assert cfg.residual["law"] == tuned["best_law"]
-    assert cfg.residual["gains"] == tuned["laws"][tuned["best_law"]]["gains"]
+    assert cfg.residual["law"] in tuned["laws"]
     assert {v["plant"] for v in cfg.env_variants} == {plant}
     assert cfg.eval["scenarios"] == f"suite_{plant}"
+    runs = sorted((ROOT / "docs/agents/half_truck/records").glob(
+        name.replace("_", "-") + "-s[0-9]"))
+    assert len(runs) == 3
+    for run in runs:
+        used = yaml.safe_load((run / "config.yml").read_text())["HPSHalfTruck-v0"]["residual"]
+        assert used == cfg.residual, run.name
+    if plant == "field":  # the committed report's tuning of the field plant is the base's
+        assert cfg.residual["law"] == tuned["best_law"]
+        assert cfg.residual["gains"] == tuned["laws"][tuned["best_law"]]["gains"]
 
 
 def test_a_half_truck_residual_config_is_checked() -> None:

@@ -1,7 +1,10 @@
 # Residual SBX TD3 on HPSHalfTruck-v0, paper plant: a correction per valve to the
-# half-truck's best law on that plant, Skyhook per strut with the half-truck's tuned gain
-# (zeta 0.9317: docs/evaluation/half_truck/run.json, tuning.paper.laws.skyhook_continuous,
-# chosen on the training roads; checked by tests/test_half_truck_residual.py). The action is
+# half-truck's best law on that plant when it was written, Skyhook per strut with the
+# half-truck's tuned gain (zeta 0.9317: docs/evaluation/half_truck/run.json as committed at
+# ce3681a, tuning.paper.laws.skyhook_continuous, chosen on the training roads; its validation
+# objective +36.49 is every run's step 0). The job's later run, which evaluates these agents,
+# tuned the paper plant anew and picked Skyhook on-off per strut as the best law: the
+# evaluation compares the agents with that (docs/agents/half_truck/README.md). The action is
 # clip(skyhook(strut obs) + 0.5 pi(obs), -1, 1) per strut; the actor's last layer starts at
 # zero, so the untrained agent is the law, and the critics learn the law's values (20k
 # updates) before the actor moves (agents.residual_sbx, as configs/v3/fast_field.yml).

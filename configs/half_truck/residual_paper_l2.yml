@@ -1,7 +1,8 @@
 # configs/half_truck/residual_paper.yml with a tenth of its pull toward the law: actor_l2
 # 0.02 instead of 0.2, everything else the same. The actor's loss is
 # -Q / mean|Q| + actor_l2 mean(pi^2), so a correction of pi = 1 pays only where it raises Q
-# by more than actor_l2 of mean|Q|. The wheelbase-preview law moves the rear valve by 0.49
+# by more than actor_l2 of mean|Q|. The wheelbase-preview law of the tuning this base comes
+# from (run.json at ce3681a, as residual_paper.yml says) moves the rear valve by 0.49
 # action units (pi = 0.99 at scale 0.5) and gains 4.6 points on validation (41.07 against
 # 36.49), 7 % of the law's cost: less than 0.2's pull, more than 0.02's.
 #   hps-gym train --config half_truck/residual_paper_l2 --seed 0 --out runs/ht-residual-paper-l2-s0

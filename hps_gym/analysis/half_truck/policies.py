@@ -67,9 +67,10 @@ AGENT_PREFIX = "agent:"
 """Row key of an agent: ``agent:<name>`` (its name in ``agents.load_pretrained``)."""
 
 
-DEFAULT_AGENTS = ("half-truck-td3",)
-"""The agents the job evaluates by default: the shipped half-truck TD3
-(``agents/pretrained/half-truck-td3``, ``configs/half_truck/td3.yml``)."""
+DEFAULT_AGENTS = ("half-truck-td3", "half-truck-residual-paper", "half-truck-residual-field")
+"""The agents the job evaluates by default (``agents/pretrained/``): the half-truck TD3
+from scratch (``configs/half_truck/td3.yml``, both plants) and the residual specialist of
+each plant (``configs/half_truck/residual_*.yml``, docs/agents/half_truck/README.md)."""
 
 
 def load_agent(spec: str, loaders: Sequence[Callable[[str], Any]] | None = None) -> Any:

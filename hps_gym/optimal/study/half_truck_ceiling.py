@@ -133,19 +133,28 @@ def add_road_models(record: Mapping[str, Any], command: str) -> dict[str, Any]:
     ``added`` list with its wall time and load."""
     from hps_gym.optimal.road_prediction import AR_ROAD
 
+    def fill(out: dict[str, Any], road: Mapping[str, Any]) -> None:
+        kw = _env_kwargs(out["plant"], out["load"], out["duration"])
+        for key, preview in AR_ROWS.items():
+            _mpc_row(out, key, kw, road, preview, AR_ROAD)
+
+    return _add(record, fill, {"command": command, "rows": list(AR_ROWS)})
+
+
+def _add(record: Mapping[str, Any], fill: Any, entry: dict[str, Any]) -> dict[str, Any]:
+    """``record`` with ``fill(row, road)`` run on a copy of each row; ``entry`` joins its
+    ``added`` list with the wall time and the load average at the start."""
     episodes = {name: road for name, road, _ in EPISODES}
     load = round(os.getloadavg()[0], 2)
     t0 = time.perf_counter()
     rows = []
     for r in record["rows"]:
         out = dict(r)
-        kw = _env_kwargs(r["plant"], r["load"], r["duration"])
-        for key, preview in AR_ROWS.items():
-            _mpc_row(out, key, kw, episodes[r["episode"]], preview, AR_ROAD)
+        fill(out, episodes[r["episode"]])
         rows.append(out)
-    added = [*record.get("added", []), {"command": command, "rows": list(AR_ROWS),
-             "wall_time_s": round(time.perf_counter() - t0, 1), "load_average_start": load}]
-    return {**record, "rows": rows, "added": added}
+    entry = {**entry, "wall_time_s": round(time.perf_counter() - t0, 1),
+             "load_average_start": load}
+    return {**record, "rows": rows, "added": [*record.get("added", []), entry]}
 
 
 def add_agents(record: Mapping[str, Any], specs: Sequence[str], command: str,
@@ -159,26 +168,17 @@ def add_agents(record: Mapping[str, Any], specs: Sequence[str], command: str,
     from hps_gym.optimal import half_truck_ceiling as hc
 
     pols = [policies.agent_policy(spec, loaders) for spec in specs]
-    episodes = {name: road for name, road, _ in EPISODES}
-    load = round(os.getloadavg()[0], 2)
-    t0 = time.perf_counter()
-    rows = []
-    for r in record["rows"]:
-        out = dict(r)
+
+    def fill(out: dict[str, Any], road: Mapping[str, Any]) -> None:
         for pol in pols:
-            if pol.plants is not None and r["plant"] not in pol.plants:
+            if pol.plants is not None and out["plant"] not in pol.plants:
                 continue
-            kw = {**_env_kwargs(r["plant"], r["load"], r["duration"]), **pol.env_kwargs}
-            out[pol.key] = hc.closed_loop(kw, episodes[r["episode"]], 0,
+            kw = {**_env_kwargs(out["plant"], out["load"], out["duration"]), **pol.env_kwargs}
+            out[pol.key] = hc.closed_loop(kw, road, 0,
                                           lambda e, pol=pol: pol.make(e.unwrapped.config))[1]
-        rows.append(out)
-    added = [*record.get("added", []), {"command": command, "rows": [p.key for p in pols],
-             "kind": "agents", "wall_time_s": round(time.perf_counter() - t0, 1),
-             "load_average_start": load}]
-    return {**record, "rows": rows, "added": added}
 
-
-
+    return _add(record, fill, {"command": command, "rows": [p.key for p in pols],
+                               "kind": "agents"})
 
 
 def columns(rows: Sequence[Mapping[str, Any]]) -> tuple[str, ...]:
