@@ -325,7 +325,7 @@ class TrainingCallback(BaseCallback):
             if self._laws is None:
                 from .residual import ScenarioLaws
 
-                self._laws = ScenarioLaws(self.residual, self.scenarios, self.env_id)
+                self._laws = ScenarioLaws(self.residual, self.scenarios)
             return self._laws.actions(raw, action)
         return action
 

@@ -12,7 +12,6 @@ wheelbase-preview law, per plant (:data:`GROUPS`).
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 from collections.abc import Mapping, Sequence
@@ -23,7 +22,7 @@ import yaml
 
 from hps_gym.bench.markdown import table
 
-from .v3_report import pick, run_rows, update
+from .v3_report import page_parser, pick, run_rows, update
 
 __all__ = ["BEGIN", "END", "FAMILIES", "GROUPS", "comparisons", "render"]
 
@@ -159,11 +158,7 @@ def render(records: Path, evaluation: Path) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Command line: ``--write PAGE`` rewrites the section, ``--check PAGE`` compares."""
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--write", type=Path)
-    g.add_argument("--check", type=Path)
-    p.add_argument("--records", type=Path, default=Path("docs/agents/half_truck/records"))
+    p = page_parser(__doc__.split("\n")[0], "docs/agents/half_truck/records")
     p.add_argument("--evaluation", type=Path, default=Path("docs/evaluation/half_truck"))
     args: Any = p.parse_args(argv)
     return update(args.write or args.check, render(args.records, args.evaluation),

@@ -235,19 +235,16 @@ class ScenarioLaws:
     Args:
         law: The run's residual law (its correction unused).
         scenarios: Env keywords of each row, in order.
-        env_id: The scenarios' env (a half-truck's car is its pair of struts).
     """
 
-    def __init__(self, law: ResidualLaw, scenarios: list[Mapping[str, Any]],
-                 env_id: str = "HPSQuarterCar-v0") -> None:
+    def __init__(self, law: ResidualLaw, scenarios: list[Mapping[str, Any]]) -> None:
         self.law = law
         self.groups: list[tuple[ResidualLaw, np.ndarray]] = []
         if law.bound:
-            key = _car_key(env_id)
             cars: dict[Any, list[int]] = {}
             kws: dict[Any, Mapping[str, Any]] = {}
             for i, kw in enumerate(scenarios):
-                car = key(dict(kw))
+                car = law.car(dict(kw))
                 cars.setdefault(car, []).append(i)
                 kws.setdefault(car, kw)
             self.groups = [(law.for_env(dict(kws[car])), np.asarray(rows))
@@ -263,15 +260,3 @@ class ScenarioLaws:
             for rows, b in parts:
                 base[rows] = b
         return residual_action(base, corrections, self.law.scale)
-
-
-def _car_key(env_id: str) -> Any:
-    """Env keywords -> what the env's bound law is built from (equal keys, equal laws)."""
-    if env_id == HALF_TRUCK_ENV_ID:
-        from hps_gym.half_truck.controllers import car_key
-
-        return car_key
-    from hps_gym.controllers.strut import find_config
-
-    return lambda kw: find_config(kw).car()
-

@@ -81,10 +81,7 @@ class ResidualExportedPolicy(ExportedPolicy):
         """:meth:`ExportedPolicy.describe`, its ``observes`` naming the law it corrects
         and, for a law bound to the car, what that law knows."""
         d = super().describe()
-        text = f"{d.observes}; a residual over {self.law.base.label}"
-        if self.law.bound:
-            text += " (which reads the exact plant, axle and payload)"
-        return dataclasses.replace(d, observes=text)
+        return dataclasses.replace(d, observes=f"{d.observes}; {self.law.phrase}")
 
     def correction(self, observation: np.ndarray, episode_start: Any = None) -> np.ndarray:
         """The network's correction in [-1, 1] (before ``scale``), (n_valves,) or

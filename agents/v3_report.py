@@ -258,14 +258,20 @@ def splice(text: str, section: str, begin: str = BEGIN, end: str = END) -> str:
     return text[:i] + section + text[j + len(end):]
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command line: ``--write PAGE`` rewrites the section, ``--check PAGE`` compares."""
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def page_parser(description: str, records: str) -> argparse.ArgumentParser:
+    """The command line of a rendered page section: ``--write PAGE`` or ``--check PAGE``
+    (:func:`update`), and ``--records`` (default ``records``)."""
+    p = argparse.ArgumentParser(description=description)
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--write", type=Path)
     g.add_argument("--check", type=Path)
-    p.add_argument("--records", type=Path, default=Path("docs/agents/v3/records"))
-    args = p.parse_args(argv)
+    p.add_argument("--records", type=Path, default=Path(records))
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: ``--write PAGE`` rewrites the section, ``--check PAGE`` compares."""
+    args = page_parser(__doc__.split("\n")[0], "docs/agents/v3/records").parse_args(argv)
     return update(args.write or args.check, render(args.records), bool(args.check))
 
 

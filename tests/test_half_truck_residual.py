@@ -72,12 +72,28 @@ def test_for_env_builds_the_law_of_each_truck() -> None:
         car_key({**PAPER, "load": "full"}) != car_key({**PAPER, "load": "empty"})
 
 
+def test_the_law_names_what_it_reads_of_the_car() -> None:
+    from hps_gym.controllers.residual import ResidualLaw
+
+    half = residual_over({"law": "mixed_sh_add", "scale": 0.5}, PAPER)
+    quarter_on_off = ResidualLaw.from_spec({"law": "mixed_sh_add", "scale": 0.5},
+                                           {"plant": "paper"})
+    quarter_sky = ResidualLaw.from_spec(SPEC, {"plant": "paper"})
+    assert half.bound and not quarter_on_off.bound and quarter_sky.bound
+    assert half.phrase.endswith("per strut (which reads the plant and payload)")
+    assert quarter_on_off.phrase == f"a residual over {quarter_on_off.base.label}"
+    assert quarter_sky.phrase.endswith("(which reads the exact plant, axle and payload)")
+    assert half.car({**PAPER, "load": "empty"}) == car_key({**PAPER, "load": "empty"})
+    assert quarter_sky.car({"plant": "paper", "load": "full"}) != \
+        quarter_sky.car({"plant": "paper", "load": "empty"})
+
+
 def test_validation_rows_each_run_their_own_trucks_law() -> None:
     from agents.residual import ScenarioLaws
 
     cases = [{**PAPER, "load": ld, "duration": d}
              for ld, d in (("full", 2.0), ("empty", 2.0), ("full", 5.0))]
-    laws = ScenarioLaws(residual_over(SPEC, PAPER), cases, "HPSHalfTruck-v0")
+    laws = ScenarioLaws(residual_over(SPEC, PAPER), cases)
     assert len(laws.groups) == 2
     obs = _obs(6, seed=2)[:3]
     corr = np.array([[0.0, 0.3], [0.5, -0.2], [-1.0, 1.0]])

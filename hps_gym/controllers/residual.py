@@ -30,7 +30,8 @@ True
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Hashable, Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -38,8 +39,9 @@ import numpy as np
 from hps_gym.controllers.base import Controller
 from hps_gym.controllers.registry import make_controller
 
-__all__ = ["OBSERVATION_ONLY_LAWS", "ResidualLaw", "base_actions", "bound_to_car",
-           "check_base", "residual_action", "resolved_gains"]
+__all__ = ["OBSERVATION_ONLY_LAWS", "QUARTER_CAR", "LawFamily", "ResidualLaw", "base_actions",
+           "bound_to_car", "check_base", "quarter_car_key", "residual_action",
+           "resolved_gains"]
 
 OBSERVATION_ONLY_LAWS: tuple[str, ...] = (
     "passive", "skyhook_on_off", "groundhook_on_off", "add", "mixed_sh_add")
@@ -52,6 +54,38 @@ def bound_to_car(law: str) -> bool:
     """True if ``law`` reads the car's parameters (mass, gas stiffness, orifice law): a
     residual over it is built for each car it drives (:meth:`ResidualLaw.for_env`)."""
     return law not in OBSERVATION_ONLY_LAWS
+
+
+def quarter_car_key(env: Any) -> Hashable:
+    """What a quarter-car law reads of ``env`` (an env, its config or keywords): its
+    :meth:`~hps_gym.config.EnvConfig.car` (equal keys, equal laws)."""
+    from hps_gym.controllers.strut import find_config
+
+    env = dict(env) if isinstance(env, Mapping) else env
+    return find_config(env).car()
+
+
+@dataclass(frozen=True)
+class LawFamily:
+    """How a residual's base law is built for a car, and what it reads of the car.
+
+    Attributes:
+        make: ``make(law, env, **gains)`` -> the base law for the car of ``env``.
+        car: ``car(env)`` -> what the base reads of ``env`` (hashable; equal for cars
+            whose laws are equal).
+        reads: What a law bound to the car reads of it, in words.
+        per_car: Whether every law of the family is bound to the car (else only those of
+            :func:`bound_to_car`).
+    """
+
+    make: Callable[..., Any]
+    car: Callable[[Any], Hashable]
+    reads: str
+    per_car: bool = False
+
+
+QUARTER_CAR = LawFamily(make_controller, quarter_car_key, "the exact plant, axle and payload")
+"""The quarter car's laws (:func:`~hps_gym.controllers.registry.make_controller`)."""
 
 
 def check_base(law: str) -> None:
@@ -129,42 +163,49 @@ class ResidualLaw:
         self.spec: dict[str, Any] | None = None
         """``{law, scale, gains}`` when built by :meth:`from_spec` (what :meth:`for_env`
         rebuilds from)."""
-        self.make: Callable[..., Any] = make_controller
-        """``make(law, env, **gains)``: what builds the base for a car (:meth:`for_env`)."""
+        self.family: LawFamily = QUARTER_CAR
+        """How the base is built for a car and what it reads of it (:meth:`for_env`)."""
 
     @classmethod
     def from_spec(cls, spec: Mapping[str, Any], env: Any,
                   residual: Callable[[np.ndarray], np.ndarray] | None = None,
-                  make: Callable[..., Any] | None = None) -> ResidualLaw:
+                  family: LawFamily = QUARTER_CAR) -> ResidualLaw:
         """Build from a plain spec ``{law, scale, gains}`` for an env (keywords).
 
         Args:
             spec: The law's key, the correction's scale and the law's gains.
             env: The env (or its keywords) the law drives.
             residual: The correction (None: the law itself).
-            make: ``make(law, env, **gains)`` building the base law (default:
-                :func:`~hps_gym.controllers.registry.make_controller`, the quarter car's;
-                the half-truck's per-strut law: ``hps_gym.half_truck.controllers``). A base
-                built by another ``make`` is rebuilt for every car (:attr:`bound`).
+            family: What builds the base law (:data:`QUARTER_CAR`; the half-truck's
+                per-strut laws: ``hps_gym.half_truck.controllers.PER_STRUT``).
 
         Raises:
             ValueError: an unknown base law (:func:`check_base`).
         """
         check_base(str(spec["law"]))
-        make = make or make_controller
-        base = make(str(spec["law"]), env, **dict(spec.get("gains") or {}))
+        base = family.make(str(spec["law"]), env, **dict(spec.get("gains") or {}))
         law = cls(base, residual, float(spec["scale"]))
         law.spec = {"law": str(spec["law"]), "scale": float(spec["scale"]),
                     "gains": dict(spec.get("gains") or {})}
-        law.make = make
+        law.family = family
         return law
 
     @property
     def bound(self) -> bool:
-        """Whether :meth:`for_env` rebuilds the law for each car: a quarter-car law that
-        reads the car (:func:`bound_to_car`), or a base of another ``make``."""
-        return self.spec is not None and (self.make is not make_controller
+        """Whether :meth:`for_env` rebuilds the law for each car: a law that reads the car
+        (:func:`bound_to_car`, or every law of a :attr:`LawFamily.per_car` family)."""
+        return self.spec is not None and (self.family.per_car
                                           or bound_to_car(self.spec["law"]))
+
+    def car(self, env: Any) -> Hashable:
+        """What this law reads of ``env``'s car (:attr:`LawFamily.car`)."""
+        return self.family.car(env)
+
+    @property
+    def phrase(self) -> str:
+        """"a residual over <law>", and what the law reads of the car when it is bound."""
+        text = f"a residual over {self.base.label}"
+        return text + (f" (which reads {self.family.reads})" if self.bound else "")
 
     def for_env(self, env: Any) -> ResidualLaw:
         """The same law, gains, scale and correction, built for the car of ``env`` (an env,
@@ -172,7 +213,7 @@ class ResidualLaw:
         if not self.bound:
             return self
         assert self.spec is not None
-        return ResidualLaw.from_spec(self.spec, env, self.residual, self.make)
+        return ResidualLaw.from_spec(self.spec, env, self.residual, self.family)
 
     def corrections(self, obs: np.ndarray) -> np.ndarray:
         """The correction in [-1, 1], (N,) or flat (N * n_valves,) (zeros (N,) without a

@@ -27,12 +27,12 @@ from typing import Any
 import numpy as np
 
 from hps_gym.controllers import make_controller
-from hps_gym.controllers.residual import ResidualLaw
+from hps_gym.controllers.residual import LawFamily, ResidualLaw
 from hps_gym.envs.config import EnvConfig
 from hps_gym.half_truck.config import HalfTruckConfig
 
-__all__ = ["FixedOpenings", "PerStrut", "WheelbasePreview", "car_key", "find_half_config",
-           "quarter_car_config", "residual_over"]
+__all__ = ["PER_STRUT", "FixedOpenings", "PerStrut", "WheelbasePreview", "car_key",
+           "find_half_config", "quarter_car_config", "residual_over"]
 
 N_SENSORS = 6
 """Entries of one strut's sensor block in the half-truck's observation."""
@@ -114,6 +114,11 @@ def car_key(env: Any) -> tuple[Any, Any]:
     return tuple(quarter_car_config(config, axle).car() for axle in ("front", "rear"))
 
 
+PER_STRUT = LawFamily(PerStrut, car_key, "the plant and payload", per_car=True)
+"""The half-truck's per-strut laws as a residual's base (:func:`residual_over`): every
+one is built for the truck it drives (each strut's law for that strut's car)."""
+
+
 def residual_over(spec: Mapping[str, Any], env: Any,
                   residual: Callable[[np.ndarray], np.ndarray] | None = None) -> ResidualLaw:
     """A residual over the per-strut law ``spec["law"]`` on the half-truck of ``env``:
@@ -125,7 +130,7 @@ def residual_over(spec: Mapping[str, Any], env: Any,
         env: The half-truck env, its config or keywords.
         residual: Raw observations (N, n_obs) -> corrections (N, 2); None: the law.
     """
-    return ResidualLaw.from_spec(spec, env, residual, make=PerStrut)
+    return ResidualLaw.from_spec(spec, env, residual, PER_STRUT)
 
 
 class WheelbasePreview(PerStrut):

@@ -129,9 +129,9 @@ def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = Non
     label = f"Agent {name} ({str(meta.get('algo', 'agent')).upper()})"
     plants = getattr(agent, "plants", None)
     knows = "each strut's six sensors and the pitch rate" + (f"; {what}" if what else "")
-    law = getattr(getattr(agent, "law", None), "base", None)
-    if law is not None:
-        knows += f"; a residual over {law.label} (which reads the plant and payload)"
+    phrase = getattr(getattr(agent, "law", None), "phrase", None)
+    if phrase is not None:
+        knows += f"; {phrase}"
     return Policy(f"{AGENT_PREFIX}{name}", label, lambda config: bind(agent, config),
                   env_kwargs=seen, knows=knows, kind="agent", gains={},
                   plants=tuple(plants) if plants is not None else None)
