@@ -41,12 +41,13 @@ def _episode(road: dict, **mpc_kwargs):
 
 
 @needs_casadi
-@pytest.mark.parametrize("road", sorted(ROADS))
+@pytest.mark.parametrize("road", ["bump", pytest.param("sine", marks=pytest.mark.slow)])
 def test_the_fast_mpc_returns_within_2_percent_of_ipopt(road):
     """The reference is IPOPT converged at every step: with ``MPC_IPOPT``'s 60 iterations
     one step of the sine stops at the limit on some hosts (measured on an AMD EPYC host:
     return -30.00 against -28.62 converged), so the reference gets 1000 and the test
-    checks that every step converged."""
+    checks that every step converged. The sine is a slow test (about 4 min on 2 cores:
+    IPOPT's converged reference); the bump runs by default."""
     ipopt, j_ipopt = _episode(ROADS[road], solver="ipopt",
                               ipopt_options={"ipopt.max_iter": 1000})
     assert set(ipopt.statuses) <= {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
