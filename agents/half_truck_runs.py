@@ -20,6 +20,7 @@ from typing import Any
 
 import yaml
 
+from hps_gym.analysis.half_truck.tables import own_base
 from hps_gym.bench.markdown import table
 
 from .v3_report import page_parser, pick, run_rows, update
@@ -136,9 +137,12 @@ def _plant(records: Path, evaluation: Path, run: Mapping[str, Any], plant: str) 
         body.append((name, "preview law, rear axle", *_rows(comps, preview, "rear_objective")))
     parts += table(("run", "versus", *FAMILIES), body)
     mine = comparisons(evaluation / "comparisons.csv", f"agent:{shipped}", plant)
+    own = own_base(f"agent:{shipped}")
+    against_own = f" {_verdict(mine, own, f'its own base ({labels[own]})')}" \
+        if own in labels else ""
     return [*parts, "", f"The shipped `{shipped}` in the committed half-truck report "
             f"(docs/evaluation/half_truck): {_verdict(mine, best, labels[best])} "
-            f"{_verdict(mine, preview, labels[preview])}", ""]
+            f"{_verdict(mine, preview, labels[preview])}{against_own}", ""]
 
 
 def render(records: Path, evaluation: Path) -> str:

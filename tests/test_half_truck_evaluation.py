@@ -138,6 +138,22 @@ def test_preview_comparison_is_paired_and_its_verdict_follows_the_metric():
     assert set(tables.SUMMARY_COLUMNS) <= set(summary[("base", "all")])
 
 
+def test_an_agent_is_paired_with_its_own_base_where_it_has_one():
+    rows = _rows()
+    for r in [r for r in rows if r["controller"] == "base_wheelbase_preview"]:
+        worse = {k: 1.1 * v for k, v in r.items() if k.startswith("return")}
+        rows += [{**r, "controller": "agent:a"}, {**r, "controller": "agent:b"},
+                 {**r, **worse, "controller": "base:a"}]
+    pols = {"paper": [Policy("passive", "p", lambda c: None),
+                      Policy("base", "b", lambda c: None, best=True)]}
+    comp = tables.comparison_rows(rows, pols, {"paper": ("base_wheelbase_preview", "base")})
+    own = [r for r in comp if r["versus"] == "base:a"]
+    assert {r["controller"] for r in own} == {"agent:a"}  # agent:b has no base row
+    assert {r["metric"] for r in own} == {m for m, _, _ in tables.AGENT_METRICS}
+    assert {r["family"] for r in own} == {"bump", "iso", "all"}
+    assert all(r["difference"] > 0 and r["verdict"] == "better" for r in own)
+
+
 def test_committed_report_is_generated_from_its_csv_files():
     summary = report.read_csv(COMMITTED / "summary.csv")
     comps = report.read_csv(COMMITTED / "comparisons.csv")
@@ -223,3 +239,61 @@ def test_half_truck_job_rejects_an_unknown_plant():
     with pytest.raises(SystemExit) as err:
         job.main(["--plants", "moon", "--out", "unused"])
     assert "moon" in str(err.value) and "paper" in str(err.value)
+
+
+def test_tuning_reuses_the_committed_records_of_this_versions_roads(tmp_path):
+    from hps_gym.analysis.half_truck import job
+
+    records = job.tuning_records(COMMITTED / "run.json", ["paper", "field"])
+    committed = json.loads((COMMITTED / "run.json").read_text())["tuning"]
+    assert records == {p: committed[p] for p in ("paper", "field")}
+    with pytest.raises(SystemExit, match=r"no tuning record of \['moon'\]"):
+        job.tuning_records(COMMITTED / "run.json", ["moon"])
+    stale = {"tuning": {"paper": {**committed["paper"],
+                                  "validation": {"fingerprint": "0" * 16}}}}
+    (tmp_path / "run.json").write_text(json.dumps(stale))
+    with pytest.raises(SystemExit, match="paper tuning's validation roads"):
+        job.tuning_records(tmp_path / "run.json", ["paper"])
+    with pytest.raises(SystemExit, match="no tuning file"):
+        job.tuning_records(tmp_path / "missing.json", ["paper"])
+
+
+def test_a_given_tuning_record_is_used_without_tuning(monkeypatch):
+    from hps_gym.analysis.half_truck import job
+
+    record = json.loads((COMMITTED / "run.json").read_text())["tuning"]["field"]
+
+    def no_tuning(*args, **kwargs):
+        raise AssertionError("tuned although a record was given")
+
+    seen = {}
+
+    def fake_run(policies, scen, plant, progress=True, replay=True):
+        seen.update({p.key: p.gains for p in policies})
+        return []
+
+    monkeypatch.setattr(job.tuning, "tune_plant", no_tuning)
+    monkeypatch.setattr(job, "run", fake_run)
+    out = job.run_plant(("field", 1, True, (), False, record))
+    assert out["record"] is record
+    assert seen["mixed_sh_add"] == record["laws"]["mixed_sh_add"]["gains"]
+
+
+def test_the_committed_tuning_of_a_law_is_what_its_search_gives_today(capsys):
+    """The paper plant's Skyhook per strut: a one-gain Brent search (10 evaluations), rerun
+    through the script the docs cite; its gains and objective are the committed record's."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "half_truck_tune_law", ROOT / "scripts" / "half_truck_tune_law.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    assert script.main(["--plant", "paper", "--law", "skyhook_continuous",
+                        "--record", str(COMMITTED / "run.json")]) == 0
+    rec = json.loads((COMMITTED / "run.json").read_text())["tuning"]["paper"]["laws"]
+    rec = rec["skyhook_continuous"]
+    line = capsys.readouterr().out.strip()
+    assert line.startswith(f"paper skyhook_continuous: {rec['gains']} objective "
+                           f"{rec['objective']:+.4f}"), line
+    with pytest.raises(KeyError, match="valid"):
+        ht_tuning.search_law("paper", "skyhok")

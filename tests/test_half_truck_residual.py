@@ -162,13 +162,15 @@ def test_export_is_bound_per_truck_and_scored_on_its_plant_only(tmp_path) -> Non
     agent = load(folder)
     assert isinstance(agent, ResidualExportedPolicy) and agent.plants == ("paper",)
     record = json.loads((ROOT / "docs/evaluation/half_truck/run.json").read_text())["tuning"]
-    pol = policies.policies(record["paper"], [str(folder)], [load])[-1]
+    pol, base = policies.policies(record["paper"], [str(folder)], [load])[-2:]
     assert pol.key == "agent:r" and pol.plants == ("paper",)
     assert "a residual over Skyhook per strut" in pol.knows
-    assert all(p.kind != "agent" for p in policies.policies(record["field"], [str(folder)],
-                                                           [load]))
+    assert (base.key, base.plants, base.gains) == ("base:r", ("paper",), SPEC["gains"])
+    assert base.env_kwargs == pol.env_kwargs
+    assert not [p for p in policies.policies(record["field"], [str(folder)], [load])
+                if p.key in ("agent:r", "base:r")]
     for load_ in ("full", "empty"):
         config = ht_rollout.policy_config(pol, ht_rollout.env_config("paper", load_, 2.0))
-        bound = pol.make(config)
         want = residual_over(SPEC, {**PAPER, "load": load_}).predict(obs)[0]
-        assert np.array_equal(bound.predict(obs)[0], want)
+        assert np.array_equal(pol.make(config).predict(obs)[0], want)
+        assert np.array_equal(base.make(config).predict(obs)[0], want)

@@ -34,6 +34,13 @@ def test_the_shipped_agent_is_the_rules_pick_and_a_row_of_the_report(plant) -> N
     assert meta["env_kwargs"]["plant"] == plant
     rows = htr.comparisons(EVALUATION / "comparisons.csv", f"agent:{name}", plant)
     assert {f for _, m, f in rows if m == "objective"} == set(htr.FAMILIES)
+    # paired with its own base: the config's law and gains, without the correction
+    assert {f for v, m, f in rows if v == f"base:{name}" and m == "objective"} \
+        == set(htr.FAMILIES)
+    import json
+
+    run = json.loads((EVALUATION / "run.json").read_text())
+    assert run["bases"][f"base:{name}"] == meta["residual"]["gains"]
     other = "field" if plant == "paper" else "paper"
     assert not htr.comparisons(EVALUATION / "comparisons.csv", f"agent:{name}", other)
 
@@ -75,6 +82,11 @@ def test_the_pages_account_of_the_paper_tuning_is_the_committed_report() -> None
     with open(RECORDS / "residual-paper-s0" / "curves.csv") as fh:
         step0 = float(fh.readlines()[1].split(",")[8])
     assert f"validation +{step0:.2f} (every paper run's step 0)" in page
+    sky, on_off = paper["laws"]["skyhook_continuous"], paper["laws"]["skyhook_on_off"]
+    assert f"+{sky['objective']:.2f} at {sky['gains']['zeta']:.4f} in today's" in page
+    pair = (on_off["gains"]["on_action"], on_off["gains"]["off_action"])
+    assert f"the on-off pair ({pair[0]:.4f}, {pair[1]:.4f}), the current record" in page
+    assert "--tuning docs/evaluation/half_truck/run.json" in run["command"]
 
 
 def test_the_pages_account_of_the_paper_margin_is_the_data() -> None:

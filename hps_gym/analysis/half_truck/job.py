@@ -33,7 +33,7 @@ from hps_gym.analysis.report import csv_text
 from hps_gym.files import write_atomic
 from hps_gym.plugins import agent_loaders
 
-__all__ = ["PROG", "main", "mpc_stage", "render", "run_plant", "write"]
+__all__ = ["PROG", "main", "mpc_stage", "render", "run_plant", "tuning_records", "write"]
 
 PROG = "hps-gym evaluate --model half_truck"
 DEFAULT_OUT = "evaluation-report/half_truck"
@@ -46,19 +46,20 @@ def _log(quiet: bool) -> Any:
 
 
 def run_plant(args: tuple[Any, ...]) -> dict[str, Any]:
-    """Tune and evaluate one plant (``(plant, seeds, quiet[, agents, frontier])``; in a
-    worker or here): its tuning record, policies' labels and keys, episode rows, wall and
-    CPU time [s]; with ``frontier``, also ``train_rows``: the fixed-opening sweep
+    """Tune and evaluate one plant (``(plant, seeds, quiet[, agents, frontier[, record]])``;
+    in a worker or here): its tuning record, policies' labels and keys, episode rows, wall
+    and CPU time [s]; with ``frontier``, also ``train_rows``: the fixed-opening sweep
     (:func:`hps_gym.analysis.half_truck.frontier.sweep`) and every policy on the training
-    roads, for the frontier gains."""
+    roads, for the frontier gains. A given tuning ``record`` is used as it is (no tuning)."""
     from threadpoolctl import threadpool_limits
 
     plant, seeds, quiet = args[:3]
     agents, with_frontier = (tuple(args[3]), bool(args[4])) if len(args) > 3 else ((), False)
+    given = args[5] if len(args) > 5 else None
     t0, c0 = time.perf_counter(), time.process_time()
     # a policy's small matrix products are far slower on a thread pool than on one thread
     with threadpool_limits(limits=1):
-        record = tuning.tune_plant(plant, _log(quiet))
+        record = given or tuning.tune_plant(plant, _log(quiet))
         pols = pol.policies(record, agents)
         scen = [*scenarios.evaluation(seeds), *scenarios.heldout(seeds)]
         rows = run(pols, scen, plant, progress=not quiet)
@@ -71,12 +72,15 @@ def run_plant(args: tuple[Any, ...]) -> dict[str, Any]:
                           *run(pols, train, plant, progress=not quiet)]
     return {"plant": plant, "record": record, "rows": rows, "train_rows": train_rows,
             "policies": [(p.key, p.label, p.best) for p in pols],
+            "bases": {p.key: dict(p.gains) for p in pols
+                      if p.key.startswith(pol.BASE_PREFIX)},
             "times": (time.perf_counter() - t0, time.process_time() - c0)}
 
 
 def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall_time: float,
-          jobs: int, seeds: int) -> Path:
-    """Write the report's four files from the plants' results; returns the Markdown path."""
+          jobs: int, seeds: int, tuning_from: str | None = None) -> Path:
+    """Write the report's four files from the plants' results; returns the Markdown path
+    (``tuning_from``: the run.json whose tuning the job reused, recorded in run.json)."""
     from hps_gym.analysis.rollout import Policy
 
     out = Path(out)
@@ -102,6 +106,8 @@ def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall
                        for res in results},
             "preview": preview,
             "tuning": {res["plant"]: res["record"] for res in results}}
+    if tuning_from:
+        meta["tuning_from"] = tuning_from
     if gains:
         points = frontier.point_rows(train_rows)
         meta["frontier"] = {"grid": list(frontier.GRID), "roads": "training",
@@ -111,6 +117,9 @@ def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall
               if k.startswith(pol.AGENT_PREFIX)}
     if agents:
         meta["agents"] = agents
+    bases = {k: g for res in results for k, g in (res.get("bases") or {}).items()}
+    if bases:
+        meta["bases"] = bases
     write_atomic(out / "summary.csv", summary)
     write_atomic(out / "comparisons.csv", comps)
     write_atomic(out / "run.json", json.dumps(meta, indent=1, sort_keys=False) + "\n")
@@ -165,6 +174,10 @@ def _parse(argv: Sequence[str]) -> argparse.Namespace:
                    help="run only the two-valve MPC rows (hps_gym.analysis.half_truck.mpc; "
                         "needs CasADi and OUT/run.json of a finished job for the laws' "
                         "gains) and write OUT/mpc_episodes.csv and mpc_run.json")
+    p.add_argument("--tuning", metavar="RUN_JSON", default=None,
+                   help="reuse the tuning records of a finished job's run.json (e.g. "
+                        "docs/evaluation/half_truck/run.json) instead of tuning again; its "
+                        "training and validation roads must be this version's")
     p.add_argument("--mpc-seeds", type=int, default=1, choices=range(1, suite.N_SEEDS + 1),
                    metavar=f"1-{suite.N_SEEDS}",
                    help="road seeds per road of the MPC rows (default 1)")
@@ -200,13 +213,42 @@ def main(argv: Sequence[str] | None = None, command: str | None = None) -> int:
         agents = ()
     for spec in agents:  # fail before the tuning, naming the agent
         pol.load_agent(spec)
-    work = [(p, args.seeds, args.quiet, agents, not args.no_frontier) for p in plants]
+    given = tuning_records(args.tuning, plants) if args.tuning else dict.fromkeys(plants)
+    work = [(p, args.seeds, args.quiet, agents, not args.no_frontier, given[p])
+            for p in plants]
     t0 = time.perf_counter()
     results = map_plants(run_plant, work, jobs)
     path = write(args.out, results, command or " ".join([PROG, *argv]),
-                 time.perf_counter() - t0, jobs, args.seeds)
+                 time.perf_counter() - t0, jobs, args.seeds, args.tuning)
     print(f"Report: {Path(path).resolve()}")
     return 0
+
+
+def tuning_records(run_json: str | Path, plants: Sequence[str]) -> dict[str, Any]:
+    """The tuning record of each of ``plants`` in a finished job's ``run_json``.
+
+    Raises:
+        SystemExit: the file is missing, lacks a plant, or was tuned on other training or
+            validation roads than this version's (their fingerprints differ).
+    """
+    path = Path(run_json)
+    if not path.is_file():
+        raise SystemExit(f"{PROG}: no tuning file {path}")
+    records = json.loads(path.read_text()).get("tuning") or {}
+    missing = [p for p in plants if p not in records]
+    if missing:
+        raise SystemExit(f"{PROG}: {path} has no tuning record of {missing} (it has "
+                         f"{sorted(records)})")
+    want = {"training": suite.suite_fingerprint(scenarios.training()),
+            "validation": suite.suite_fingerprint(scenarios.validation())}
+    for p in plants:
+        for split, fingerprint in want.items():
+            got = (records[p].get(split) or {}).get("fingerprint")
+            if got != fingerprint:
+                raise SystemExit(f"{PROG}: {path}: the {p} tuning's {split} roads "
+                                 f"(fingerprint {got}) are not this version's "
+                                 f"({fingerprint}): tune again without --tuning")
+    return {p: records[p] for p in plants}
 
 
 def _main_mpc(args: argparse.Namespace, plants: Sequence[str], jobs: int, command: str
@@ -217,11 +259,8 @@ def _main_mpc(args: argparse.Namespace, plants: Sequence[str], jobs: int, comman
     if not run_json.is_file():
         raise SystemExit(f"{PROG}: --mpc needs {run_json} (the laws' gains): run the job "
                          f"without --mpc first")
-    tuning_records = json.loads(run_json.read_text())["tuning"]
-    missing = [p for p in plants if p not in tuning_records]
-    if missing:
-        raise SystemExit(f"{PROG}: {run_json} has no tuning record of {missing}")
-    work = [(p, tuning_records[p], args.mpc_seeds, args.quiet) for p in plants]
+    records = tuning_records(run_json, plants)
+    work = [(p, records[p], args.mpc_seeds, args.quiet) for p in plants]
     t0 = time.perf_counter()
     results = map_plants(mpc.run_plant, work, jobs)
     mpc.write(args.out, results, command, time.perf_counter() - t0, args.mpc_seeds)

@@ -8,7 +8,8 @@ car), and :data:`PREVIEW` - a base law per strut plus the rear valve's feed-forw
 the front axle (:class:`hps_gym.half_truck.controllers.WheelbasePreview`, gains
 ``gain`` and ``lookahead``). :func:`policies` turns a plant's tuning record
 (:mod:`hps_gym.analysis.half_truck.tuning`) into the rows the job evaluates, with a row
-``agent:<name>`` per shipped half-truck agent (:func:`agent_policy`).
+``agent:<name>`` per shipped half-truck agent (:func:`agent_policy`), and for a residual
+agent a row ``base:<name>``: the law it corrects, with its own gains (:func:`base_policy`).
 """
 
 from __future__ import annotations
@@ -20,8 +21,9 @@ from typing import Any
 from hps_gym.analysis import tuning
 from hps_gym.analysis.rollout import Policy
 
-__all__ = ["AGENT_PREFIX", "DEFAULT_AGENTS", "KEYS", "LAWS", "PREVIEW", "agent_policy",
-           "law_label", "load_agent", "policies", "predictor", "preview_key"]
+__all__ = ["AGENT_PREFIX", "BASE_PREFIX", "DEFAULT_AGENTS", "KEYS", "LAWS", "PREVIEW",
+           "agent_policy", "base_policy", "law_label", "load_agent", "policies", "predictor",
+           "preview_key"]
 
 PREVIEW = "wheelbase_preview"
 """Key of the wheelbase-preview law in :func:`predictor` (its row is
@@ -65,6 +67,8 @@ def predictor(key: str, config: Any, gains: Mapping[str, Any],
 
 AGENT_PREFIX = "agent:"
 """Row key of an agent: ``agent:<name>`` (its name in ``agents.load_pretrained``)."""
+BASE_PREFIX = "base:"
+"""Row key of a residual agent's own base law: ``base:<name>`` (:func:`base_policy`)."""
 
 
 DEFAULT_AGENTS = ("half-truck-td3", "half-truck-residual-paper", "half-truck-residual-field")
@@ -104,6 +108,12 @@ def load_agent(spec: str, loaders: Sequence[Callable[[str], Any]] | None = None)
 
 
 def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = None) -> Policy:
+    """The row of a half-truck agent (:func:`agent_rows`' first)."""
+    return agent_rows(spec, loaders)[0]
+
+
+def agent_rows(spec: str, loaders: Sequence[Callable[[str], Any]] | None = None
+               ) -> list[Policy]:
     """The row of a half-truck agent (:func:`load_agent`): key ``agent:<name>``, its
     deterministic ``predict`` on the raw observations of an env that observes what it was
     trained to (``env_kwargs``: the agent's
@@ -111,7 +121,8 @@ def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = Non
     and the valve are the evaluation's). An agent with ``for_env`` (a residual over a
     per-strut law) is bound to each truck it drives
     (:func:`hps_gym.analysis.candidates.bind`); one with ``plants`` (a plant's specialist)
-    has rows on those plants only (:func:`policies`).
+    has rows on those plants only (:func:`policies`). A residual agent's second row is its
+    base (:func:`base_policy`).
 
     Args:
         spec: A shipped agent's name or an exported agent's folder.
@@ -132,9 +143,28 @@ def agent_policy(spec: str, loaders: Sequence[Callable[[str], Any]] | None = Non
     phrase = getattr(getattr(agent, "law", None), "phrase", None)
     if phrase is not None:
         knows += f"; {phrase}"
-    return Policy(f"{AGENT_PREFIX}{name}", label, lambda config: bind(agent, config),
-                  env_kwargs=seen, knows=knows, kind="agent", gains={},
-                  plants=tuple(plants) if plants is not None else None)
+    plants = tuple(plants) if plants is not None else None
+    row = Policy(f"{AGENT_PREFIX}{name}", label, lambda config: bind(agent, config),
+                 env_kwargs=seen, knows=knows, kind="agent", gains={}, plants=plants)
+    base = base_policy(agent, row, name)
+    return [row] if base is None else [row, base]
+
+
+def base_policy(agent: Any, row: Policy, name: str) -> Policy | None:
+    """The law a residual agent corrects, as a row ``base:<name>``: the agent's own law
+    object with no correction (its gains, bound to each truck as the agent is), observing
+    what the agent observes and scored on the agent's plants; None for an agent that is
+    no residual (no ``law`` with a ``spec``)."""
+    from hps_gym.analysis.candidates import bind
+
+    law = getattr(agent, "law", None)
+    spec = getattr(law, "spec", None)
+    if spec is None or getattr(law, "residual", None) is not None:
+        return None
+    return Policy(f"{BASE_PREFIX}{name}", f"{law.base.label}, the base of {name}",
+                  lambda config: bind(law, config), env_kwargs=dict(row.env_kwargs),
+                  knows=f"as {name}'s law", kind="law", gains=dict(spec["gains"]),
+                  plants=row.plants)
 
 
 def preview_key(base: str) -> str:
@@ -184,5 +214,5 @@ def policies(record: Mapping[str, Any], agents: Sequence[str] = (),
                        "as the base law, and the front strut's deflection rate where the "
                        "rear axle will be",
                        base=(base, record["laws"][base]["gains"]), row=preview_key(base)))
-    agent_rows = [agent_policy(spec, loaders) for spec in agents]
-    return out + [p for p in agent_rows if p.plants is None or record["plant"] in p.plants]
+    rows = [p for spec in agents for p in agent_rows(spec, loaders)]
+    return out + [p for p in rows if p.plants is None or record["plant"] in p.plants]

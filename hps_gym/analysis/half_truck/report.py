@@ -17,6 +17,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from hps_gym.analysis.half_truck.tables import own_base
 from hps_gym.analysis.phrases import FAMILY_LABELS, fmt, md_table, num
 from hps_gym.analysis.suite import FAMILIES
 
@@ -80,6 +81,10 @@ def _controllers(run: Mapping[str, Any]) -> list[str]:
         for key, label in (run.get("agents") or {}).items():
             if key in run["labels"][plant]:  # a specialist has rows on its plant only
                 items.append((key, label, {}, None, None))
+                own = own_base(key)
+                if own in run["labels"][plant]:
+                    items.append((own, run["labels"][plant][own],
+                                  (run.get("bases") or {}).get(own, {}), None, None))
         for key, label, gains, train, val in items:
             body.append([plant, f"`{key}`", label, _gains(gains),
                          "-" if train is None else f"{train:+.2f}",
@@ -120,7 +125,9 @@ def _agents_paragraph(run: Mapping[str, Any]) -> list[str]:
             "reward, truck and valve are the evaluation's); its rows are paired with the "
             "others' by road and seed, and `comparisons.csv` holds it against the best "
             "law and against the wheelbase-preview law. A plant's specialist (a residual "
-            "over that plant's law) has rows on that plant only.", ""]
+            "over that plant's law) has rows on that plant only, beside a row `base:<name>`: "
+            "the law it corrects, with the agent's own gains and without the correction, "
+            "which `comparisons.csv` pairs it with too.", ""]
 
 
 def _frontier_paragraph(run: Mapping[str, Any]) -> list[str]:
@@ -246,7 +253,10 @@ def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[st
         f"{run['jobs']} process{'es' if run['jobs'] > 1 else ''}: {times}; suite version "
         f"{run['suite_version']}, {run['seeds']} road seeds per road). Generated file: rerun "
         "the command rather than editing it; `summary.csv`, `comparisons.csv` and "
-        "`run.json` beside it hold every number.", "",
+        "`run.json` beside it hold every number."
+        + (f" The laws' gains are the tuning records of `{run['tuning_from']}` (`--tuning`: "
+           "no search in this run; the records name the roads they were tuned on)."
+           if run.get("tuning_from") else ""), "",
         "**Objective**: the env's default reward (docs/objective.md: ISO 2631-1 Wk comfort "
         "at the operator's seat, bounce plus pitch lever arm, and each axle's travel, tire "
         "load and chatter), normalised per episode as 100 (R - R_passive) / |R_passive|: "
@@ -294,6 +304,13 @@ def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[st
                     "(which uses the front axle's measurement too), paired differences in % "
                     "points, higher is better:", "",
                     *_preview_lines(comparisons, plant, agent, key, labels), ""]
+            own = own_base(agent)
+            if own in run["labels"][plant]:
+                out += [f"### {run['labels'][plant][agent]} against its own base", "",
+                        f"{run['labels'][plant][agent]} against {run['labels'][plant][own]} "
+                        "(the law it corrects, with its gains, without the learned "
+                        "correction), paired differences in % points, higher is better:", "",
+                        *_preview_lines(comparisons, plant, agent, own, labels), ""]
         out += ["### Highest objective per family", ""]
         best = run["tuning"][plant]["best_law"]
         for fam in FAMILY_ORDER:

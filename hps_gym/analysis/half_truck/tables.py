@@ -24,13 +24,13 @@ from typing import Any
 from hps_gym.analysis import statistics as st
 from hps_gym.analysis import summary as qs
 from hps_gym.analysis.findings import comparisons as qc_comparisons
-from hps_gym.analysis.half_truck.policies import AGENT_PREFIX
+from hps_gym.analysis.half_truck.policies import AGENT_PREFIX, BASE_PREFIX
 from hps_gym.analysis.phrases import verdict
 from hps_gym.analysis.suite import FAMILIES
 
 __all__ = ["AGENT_METRICS", "COMPARISON_COLUMNS", "EXTRA_COLUMNS", "PREVIEW_METRICS",
            "SUMMARY_COLUMNS",
-           "WITHHELD", "apply_sign_rule", "comparison_rows", "rear_objective_pair",
+           "WITHHELD", "apply_sign_rule", "comparison_rows", "own_base", "rear_objective_pair",
            "summary_columns", "summary_rows"]
 
 Row = Mapping[str, Any]
@@ -174,6 +174,11 @@ def _paired(rows: Sequence[Row], plant: str, a: str, b: str,
     return out
 
 
+def own_base(agent: str) -> str:
+    """The row key of agent ``agent:<name>``'s own base law: ``base:<name>``."""
+    return BASE_PREFIX + agent[len(AGENT_PREFIX):]
+
+
 def comparison_rows(rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
                     preview: Mapping[str, tuple[str, str]]) -> list[dict[str, Any]]:
     """The rows of ``comparisons.csv`` (:data:`COMPARISON_COLUMNS`).
@@ -183,7 +188,9 @@ def comparison_rows(rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
         policies: Plant -> its policies (``best`` marks the best law).
         preview: Plant -> (the preview law's key, its base law's key). Each agent
             (``agent:<name>``) of a plant is also paired with that plant's preview law on
-            :data:`AGENT_METRICS`: the law that uses the wheelbase preview too.
+            :data:`AGENT_METRICS`: the law that uses the wheelbase preview too; a residual
+            agent also with its own base (``base:<name>``), the same law without the
+            learned correction.
     """
     out = [{**r, "metric": "objective", "unit": "% points"}
            for r in qc_comparisons(rows, policies)]
@@ -192,7 +199,11 @@ def comparison_rows(rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
         out += _paired(prow, plant, a, b, PREVIEW_METRICS)
         agents = dict.fromkeys(r["controller"] for r in prow
                                if str(r["controller"]).startswith(AGENT_PREFIX))
+        have = {r["controller"] for r in prow}
         for agent in agents:
             out += _paired(prow, plant, agent, a, AGENT_METRICS)
+            own = own_base(agent)
+            if own in have:
+                out += _paired(prow, plant, agent, own, AGENT_METRICS)
     apply_sign_rule(out)
     return out

@@ -32,7 +32,7 @@ from hps_gym.analysis.half_truck import scenarios
 from hps_gym.analysis.half_truck.rollout import WHEELBASE_PREVIEW, run
 from hps_gym.analysis.rollout import Policy
 
-__all__ = ["BUDGET", "LOOKAHEADS", "Objective", "tune_plant"]
+__all__ = ["BUDGET", "LOOKAHEADS", "Objective", "search_law", "tune_plant"]
 
 BUDGET: dict[int, tuple[int, int, float]] = {1: (0, 0, 0.05), 2: (3, 15, 0.0),
                                              3: (2, 15, 0.0)}
@@ -90,6 +90,25 @@ def _search(key: str, obj: Objective, names: Sequence[str],
     return qc_tuning.tune(key, obj, names, bounds, n_grid, xatol=xatol or 0.01, maxfev=maxfev)
 
 
+def search_law(plant: str, key: str, objective: Objective | None = None) -> dict[str, Any]:
+    """The search :func:`tune_plant` runs for law ``key`` on ``plant``'s training roads:
+    ``{gains, objective, evaluations}`` (gains rounded as the records hold them).
+
+    Args:
+        plant: The plant.
+        key: A law of :data:`hps_gym.analysis.half_truck.policies.LAWS`.
+        objective: The plant's training objective (default: a new one).
+
+    Raises:
+        KeyError: an unknown law (the message lists the valid ones).
+    """
+    if key not in pol.LAWS:
+        raise KeyError(f"unknown law {key!r}; valid: {list(pol.LAWS)}")
+    obj = objective or Objective(scenarios.training(), plant, lambda msg: None)
+    _, names, bounds, _ = qc_tuning.LAWS[key]
+    return _search(key, obj, names, bounds)
+
+
 def _record(result: Mapping[str, Any], val: Objective, key: str,
             base: tuple[str, Mapping[str, float]] | None = None) -> dict[str, Any]:
     gains = dict(result["gains"])
@@ -111,9 +130,8 @@ def tune_plant(plant: str, log: Callable[[str], None] = lambda msg: None,
     val = Objective(val_scen, plant, log)
     record: dict[str, Any] = {"plant": plant, "laws": {}}
     for key in laws:
-        _, names, bounds, _ = qc_tuning.LAWS[key]
         log(f"{plant}: tuning {key} ...")
-        record["laws"][key] = r = _record(_search(key, obj, names, bounds), val, key)
+        record["laws"][key] = r = _record(search_law(plant, key, obj), val, key)
         log(f"{plant}: {key}: {r['gains']} objective {r['objective']:+.2f} % (validation "
             f"{r['validation_objective']:+.2f} %)")
     best = max(record["laws"], key=lambda k: record["laws"][k]["validation_objective"])
