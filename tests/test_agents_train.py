@@ -38,7 +38,7 @@ def _run(args: list[str], timeout: float = 120) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, cwd=ROOT, timeout=timeout)
 
 
-@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+@pytest.mark.parametrize("algo", ["ppo", pytest.param("sac", marks=pytest.mark.slow), "td3"])
 def test_tiny_training_through_the_script(tmp_path, algo):
     out = tmp_path / "run"
     res = _run(["--config", f"configs/{algo}.yml", "--seed", "3", "--total-timesteps", "300",

@@ -293,6 +293,7 @@ def test_killed_worker_loses_only_its_trial(tmp_path, storage_url):
 # --------------------------------------------------------------------------- multi-seed
 
 
+@pytest.mark.slow  # 72 s on 2 cores: two training runs and their evaluation report
 def test_multiseed_runs_each_seed_once_and_reports(tmp_path, search_file):
     """Two seeds as two queued trials (SQLite), then the evaluation report of both runs."""
     pytest.importorskip("hps_gym.analysis.main_job")

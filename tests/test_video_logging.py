@@ -52,6 +52,7 @@ def test_record_video_writes_one_frame_per_step(tmp_path) -> None:
     reader.close()
 
 
+@pytest.mark.slow  # 36 s on 2 cores: a training run with the TensorBoard writer
 def test_training_logs_to_tensorboard(tmp_path) -> None:
     pytest.importorskip("tensorboard", reason="extra 'agents' without tensorboard")
     out = tmp_path / "run"

@@ -84,7 +84,9 @@ def _train(algo: str, tmp_path: Path, steps: int) -> Path:
     return tmp_path / "logs" / algo / f"{ENV_ID}_1"
 
 
-@pytest.mark.parametrize("algo, steps", [("ppo", 2048), ("sac", 2400), ("td3", 2400)])
+@pytest.mark.parametrize("algo, steps", [  # the off-policy two: 61 s on 2 cores, slow
+    ("ppo", 2048), pytest.param("sac", 2400, marks=pytest.mark.slow),
+    pytest.param("td3", 2400, marks=pytest.mark.slow)])
 def test_the_zoo_trains_and_saves_a_model(algo, steps, tmp_path) -> None:
     import pickle
 
