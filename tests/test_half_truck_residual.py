@@ -104,7 +104,8 @@ def test_validation_rows_each_run_their_own_trucks_law() -> None:
         assert np.array_equal(got[i:i + 1], want)
 
 
-@pytest.mark.parametrize("name", ["residual_paper", "residual_paper_l2", "residual_field"])
+@pytest.mark.parametrize("name", ["residual_paper", "residual_paper_l2", "residual_paper_on_off",
+                                  "residual_field"])
 def test_config_is_a_tuned_half_truck_law_and_what_its_runs_used(name) -> None:
     import yaml
 
@@ -123,7 +124,7 @@ def test_config_is_a_tuned_half_truck_law_and_what_its_runs_used(name) -> None:
     for run in runs:
         used = yaml.safe_load((run / "config.yml").read_text())["HPSHalfTruck-v0"]["residual"]
         assert used == cfg.residual, run.name
-    if plant == "field":  # the committed report's tuning of the field plant is the base's
+    if name in ("residual_field", "residual_paper_on_off"):  # the committed best law
         assert cfg.residual["law"] == tuned["best_law"]
         assert cfg.residual["gains"] == tuned["laws"][tuned["best_law"]]["gains"]
 

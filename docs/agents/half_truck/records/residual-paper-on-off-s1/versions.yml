@@ -1,0 +1,15 @@
+python: 3.11.7
+platform: Linux-6.18.44-fc-v4990-x86_64-with-glibc2.36
+cpu_count: 2
+hps-gym: 0.1.0
+stable-baselines3: 2.9.2
+torch: 2.13.0+cpu
+gymnasium: 1.4.0
+numpy: 2.4.6
+scipy: 1.17.1
+numba: 0.68.1
+PyYAML: 6.0.4
+sbx-rl: 0.28.0
+jax: 0.10.2
+flax: 0.12.8
+git_commit: 80b78cbf81502fdc20708dcce00b82ea0ef4a19f
