@@ -31,12 +31,13 @@ BEGIN = ("<!-- begin: half-truck residual runs (python -m agents.half_truck_runs
          "docs/agents/half_truck/README.md) -->")
 END = "<!-- end: half-truck residual runs -->"
 GROUPS: dict[str, tuple[tuple[str, ...], str]] = {
-    "paper": (tuple(f"residual-paper{c}-s{k}" for c in ("", "-l2") for k in range(3)),
-              "half-truck-residual-paper"),
+    "paper": (tuple(f"residual-paper{c}-s{k}" for c in ("", "-l2", "-on-off")
+                    for k in range(3)), "half-truck-residual-paper"),
     "field": (tuple(f"residual-field-s{k}" for k in range(3)), "half-truck-residual-field")}
 """Plant -> (its runs, records under ``records/``: ``configs/half_truck/residual_paper``,
-``residual_paper_l2`` and ``residual_field``, three seeds each; the name its pick ships
-under in ``agents/pretrained/``). The pick is chosen among all of a plant's runs."""
+``residual_paper_l2``, ``residual_paper_on_off`` and ``residual_field``, three seeds each;
+the name its pick ships under in ``agents/pretrained/``). The pick is chosen among all of a
+plant's runs."""
 FAMILIES = ("sine", "bump", "iso", "heldout", "all")
 ENV = "HPSHalfTruck-v0"
 
@@ -126,8 +127,9 @@ def _plant(records: Path, evaluation: Path, run: Mapping[str, Any], plant: str) 
               f"On the evaluation suite (`hps-gym evaluate --model half_truck --plants {plant} "
               "--agent <export> ... --no-frontier`, each run's `evaluation/`; agent - law "
               "[% points], 95 % interval, n = 5 road seeds per family and 15 strata on "
-              f"`all`), against {labels[best]} (the best law) and against {labels[preview]} "
-              "(which reads the wheelbase preview too):", ""]
+              f"`all`), against {labels[best]} (the best law), against {labels[preview]} "
+              "(which reads the wheelbase preview too) and, where the run's evaluation has "
+              "it, its own base (the config's law and gains without the correction):", ""]
     body = []
     for r in present:
         comps = comparisons(records / r / "evaluation" / "comparisons.csv", f"agent:{r}", plant)
@@ -135,6 +137,9 @@ def _plant(records: Path, evaluation: Path, run: Mapping[str, Any], plant: str) 
         body.append((name, "best law", *_rows(comps, best, "objective")))
         body.append((name, "preview law", *_rows(comps, preview, "objective")))
         body.append((name, "preview law, rear axle", *_rows(comps, preview, "rear_objective")))
+        own = own_base(f"agent:{r}")
+        if (own, "objective", "all") in comps:  # where the run's evaluation had its base
+            body.append((name, "own base", *_rows(comps, own, "objective")))
     parts += table(("run", "versus", *FAMILIES), body)
     mine = comparisons(evaluation / "comparisons.csv", f"agent:{shipped}", plant)
     own = own_base(f"agent:{shipped}")

@@ -64,7 +64,7 @@ def test_the_section_names_the_pick_and_its_yardsticks(tmp_path) -> None:
     best = tuned["best_law"]
     assert (f"the best law, {run['labels']['paper'][best]}, "
             f"{tuned['laws'][best]['validation_objective']:+.2f}") in text
-    assert "Step 0 is the base law (`skyhook_continuous` per strut" in text
+    assert "Step 0 is the base law (`skyhook_continuous`, `skyhook_on_off` per strut" in text
 
 
 def test_the_pages_account_of_the_paper_tuning_is_the_committed_report() -> None:
@@ -107,3 +107,25 @@ def test_the_pages_account_of_the_paper_margin_is_the_data() -> None:
     with open(RECORDS / chosen / "curves.csv") as fh:
         step0 = float(fh.readlines()[1].split(",")[8])
     assert f"the pick is +{s['best']['val_objective'] - step0:.2f} points above it" in page
+
+
+def test_the_pages_account_of_the_paper_picks_sine_is_the_data() -> None:
+    import csv
+
+    from hps_gym.analysis.half_truck import scenarios
+
+    def amplitudes(scen):
+        return {s.road["amplitude"] for s in scen if s.road["type"] == "sine"}
+
+    assert amplitudes(scenarios.validation()) == {0.035}
+    assert amplitudes(scenarios.evaluation()) == {0.05}
+    with open(EVALUATION / "summary.csv", newline="") as fh:
+        rows = {(r["plant"], r["family"], r["controller"]): r for r in csv.DictReader(fh)}
+    name = htr.GROUPS["paper"][1]
+    agent = rows[("paper", "sine", f"agent:{name}")]
+    base = rows[("paper", "sine", f"base:{name}")]
+    page = " ".join((ROOT / "docs" / "agents" / "half_truck" / "README.md").read_text().split())
+    assert float(base["stops_s"]) == 0.0
+    assert f"({float(agent['stops_s']):.2f} s in the stops per sine episode, its base none" \
+        in page
+    assert "validation sines have an amplitude of 0.035 m" in page

@@ -18,31 +18,31 @@ env_kwargs:
 name: sbx_td3
 algo: sbx_td3
 seed: 1
-command: hps-gym train --config half_truck/residual_paper_l2 --seed 1 --out /work/runs/ht-residual-paper-l2-s1
-  --records /work/runs/rec/residual-paper-l2-s1 --no-progress
+command: hps-gym train --config half_truck/residual_paper_on_off --seed 1 --out /work/runs/ht-residual-paper-on-off-s1
+  --records /work/runs/rec/residual-paper-on-off-s1 --no-progress
 training:
   algo: sbx_td3
   seed: 1
   num_timesteps: 200000
-  wall_time_s: 3028.9
-  steps_per_s: 66.0
-  process_cpu_time_s: 843.1
+  wall_time_s: 955.9
+  steps_per_s: 209.2
+  process_cpu_time_s: 646.5
   gradient_updates: 198000
-  updates_per_s: 65.4
+  updates_per_s: 207.1
   update_to_data: 0.99
   final:
-    val_reward: -944.378741588911
-    val_wk_ratio: 0.49043530236561717
-    val_tire_ratio: 1.0001660005535122
-    val_stop_time_s: 0.07416666666666671
-    val_objective: 42.554786483024415
+    val_reward: -943.9477634374122
+    val_wk_ratio: 0.5684498527761038
+    val_tire_ratio: 0.9762808719494025
+    val_stop_time_s: 0.07500000000000005
+    val_objective: 43.21784963262883
   best:
-    timesteps: 200000.0
-    val_reward: -944.378741588911
-    val_wk_ratio: 0.49043530236561717
-    val_tire_ratio: 1.0001660005535122
-    val_stop_time_s: 0.07416666666666671
-    val_objective: 42.554786483024415
+    timesteps: 125000.0
+    val_reward: -920.6465450685761
+    val_wk_ratio: 0.5642013284771212
+    val_tire_ratio: 0.9575617353097297
+    val_stop_time_s: 0.0654166666666667
+    val_objective: 44.529207460529705
 config:
   algo: sbx_td3
   n_timesteps: 200000
@@ -174,21 +174,23 @@ config:
   seed: 1
   torch_threads: 1
   residual:
-    law: skyhook_continuous
+    law: skyhook_on_off
     scale: 0.5
     critic_warmup: 20000
     actor_l2: 0.02
     actor_lr_factor: 0.3
     gains:
-      zeta: 0.9317
+      on_action: 0.2284
+      off_action: 0.7149
   verbose: 0
   progress_bar: auto
 env_id: HPSHalfTruck-v0
 residual:
-  law: skyhook_continuous
+  law: skyhook_on_off
   scale: 0.5
   gains:
-    zeta: 0.9317
+    on_action: 0.2284
+    off_action: 0.7149
 trained_reward:
   comfort: 1.0
   travel: 10.0
