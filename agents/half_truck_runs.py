@@ -20,7 +20,7 @@ from typing import Any
 
 import yaml
 
-from hps_gym.analysis.half_truck.tables import own_base
+from hps_gym.analysis.half_truck.policies import own_base
 from hps_gym.bench.markdown import table
 
 from .v3_report import page_parser, pick, run_rows, update

@@ -61,7 +61,6 @@ def quarter_car_key(env: Any) -> Hashable:
     :meth:`~hps_gym.config.EnvConfig.car` (equal keys, equal laws)."""
     from hps_gym.controllers.strut import find_config
 
-    env = dict(env) if isinstance(env, Mapping) else env
     return find_config(env).car()
 
 

@@ -22,8 +22,8 @@ from hps_gym.analysis import tuning
 from hps_gym.analysis.rollout import Policy
 
 __all__ = ["AGENT_PREFIX", "BASE_PREFIX", "DEFAULT_AGENTS", "KEYS", "LAWS", "PREVIEW",
-           "agent_policy", "base_policy", "law_label", "load_agent", "policies", "predictor",
-           "preview_key"]
+           "agent_policy", "base_policy", "law_label", "load_agent", "own_base", "policies",
+           "predictor", "preview_key"]
 
 PREVIEW = "wheelbase_preview"
 """Key of the wheelbase-preview law in :func:`predictor` (its row is
@@ -69,6 +69,11 @@ AGENT_PREFIX = "agent:"
 """Row key of an agent: ``agent:<name>`` (its name in ``agents.load_pretrained``)."""
 BASE_PREFIX = "base:"
 """Row key of a residual agent's own base law: ``base:<name>`` (:func:`base_policy`)."""
+
+
+def own_base(agent: str) -> str:
+    """The row key of agent ``agent:<name>``'s own base law: ``base:<name>``."""
+    return BASE_PREFIX + agent[len(AGENT_PREFIX):]
 
 
 DEFAULT_AGENTS = ("half-truck-td3", "half-truck-residual-paper", "half-truck-residual-field")
@@ -139,29 +144,30 @@ def agent_rows(spec: str, loaders: Sequence[Callable[[str], Any]] | None = None
     what = "; ".join(f"{k} {v}" for k, v in seen.items())
     label = f"Agent {name} ({str(meta.get('algo', 'agent')).upper()})"
     plants = getattr(agent, "plants", None)
+    plants = tuple(plants) if plants is not None else None
     knows = "each strut's six sensors and the pitch rate" + (f"; {what}" if what else "")
     phrase = getattr(getattr(agent, "law", None), "phrase", None)
     if phrase is not None:
         knows += f"; {phrase}"
-    plants = tuple(plants) if plants is not None else None
     row = Policy(f"{AGENT_PREFIX}{name}", label, lambda config: bind(agent, config),
                  env_kwargs=seen, knows=knows, kind="agent", gains={}, plants=plants)
-    base = base_policy(agent, row, name)
+    base = base_policy(agent, row)
     return [row] if base is None else [row, base]
 
 
-def base_policy(agent: Any, row: Policy, name: str) -> Policy | None:
-    """The law a residual agent corrects, as a row ``base:<name>``: the agent's own law
-    object with no correction (its gains, bound to each truck as the agent is), observing
-    what the agent observes and scored on the agent's plants; None for an agent that is
-    no residual (no ``law`` with a ``spec``)."""
+def base_policy(agent: Any, row: Policy) -> Policy | None:
+    """The law a residual agent corrects, as a row ``base:<name>`` (:func:`own_base` of the
+    agent's ``row``): the agent's own law object with no correction (its gains, bound to
+    each truck as the agent is), observing what the agent observes and scored on the
+    agent's plants; None for an agent that is no residual (no ``law`` with a ``spec``)."""
     from hps_gym.analysis.candidates import bind
 
     law = getattr(agent, "law", None)
     spec = getattr(law, "spec", None)
     if spec is None or getattr(law, "residual", None) is not None:
         return None
-    return Policy(f"{BASE_PREFIX}{name}", f"{law.base.label}, the base of {name}",
+    name = row.key[len(AGENT_PREFIX):]
+    return Policy(own_base(row.key), f"{law.base.label}, the base of {name}",
                   lambda config: bind(law, config), env_kwargs=dict(row.env_kwargs),
                   knows=f"as {name}'s law", kind="law", gains=dict(spec["gains"]),
                   plants=row.plants)

@@ -17,7 +17,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from hps_gym.analysis.half_truck.tables import own_base
+from hps_gym.analysis.half_truck.policies import own_base
 from hps_gym.analysis.phrases import FAMILY_LABELS, fmt, md_table, num
 from hps_gym.analysis.suite import FAMILIES
 

@@ -24,13 +24,13 @@ from typing import Any
 from hps_gym.analysis import statistics as st
 from hps_gym.analysis import summary as qs
 from hps_gym.analysis.findings import comparisons as qc_comparisons
-from hps_gym.analysis.half_truck.policies import AGENT_PREFIX, BASE_PREFIX
+from hps_gym.analysis.half_truck.policies import AGENT_PREFIX, own_base
 from hps_gym.analysis.phrases import verdict
 from hps_gym.analysis.suite import FAMILIES
 
 __all__ = ["AGENT_METRICS", "COMPARISON_COLUMNS", "EXTRA_COLUMNS", "PREVIEW_METRICS",
            "SUMMARY_COLUMNS",
-           "WITHHELD", "apply_sign_rule", "comparison_rows", "own_base", "rear_objective_pair",
+           "WITHHELD", "apply_sign_rule", "comparison_rows", "rear_objective_pair",
            "summary_columns", "summary_rows"]
 
 Row = Mapping[str, Any]
@@ -172,11 +172,6 @@ def _paired(rows: Sequence[Row], plant: str, a: str, b: str,
                         "difference_lo": d.low, "difference_hi": d.high, "n": d.n,
                         "verdict": word})
     return out
-
-
-def own_base(agent: str) -> str:
-    """The row key of agent ``agent:<name>``'s own base law: ``base:<name>``."""
-    return BASE_PREFIX + agent[len(AGENT_PREFIX):]
 
 
 def comparison_rows(rows: Sequence[Row], policies: Mapping[str, Sequence[Any]],
