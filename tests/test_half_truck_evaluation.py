@@ -214,7 +214,8 @@ def test_environment_doc_quotes_the_committed_findings():
     from hps_gym.analysis.half_truck.job import mpc_stage
 
     rows, meta = mpc_stage(COMMITTED)
-    assert f"{meta['wall_time'] / 60:.0f} min on 2 cores for the five MPC rows" in doc
+    evaluation = next(s for s in meta["stages"] if s["families"] == ["sine", "bump", "iso"])
+    assert f"{evaluation['wall_time'] / 60:.0f} min on 2 cores for the five MPC rows" in doc
     for plant in ("paper", "field"):
         assert mpc.headline(rows, plant) in doc, plant
         for metric in ("objective", "rear_objective"):  # "more than twice as large"

@@ -246,6 +246,73 @@ def test_mpc_rows_pair_per_episode():
     assert mean == pytest.approx((10.0 + 50.0) / 2)
 
 
+def _stage_result(plant: str, family: str, ret: float, best: str = "law") -> dict:
+    from hps_gym.analysis.half_truck.mpc import COLUMNS
+
+    row = dict.fromkeys(COLUMNS, 1.0)
+    row.update(controller="mpc_full", plant=plant, family=family, road=f"{family} road",
+               load="full", seed=0, **{"return": ret})
+    lat = {"steps": 10, "p50_ms": 1.0, "p99_ms": 2.0, "max_ms": 3.0, "failed_steps": 0}
+    return {"plant": plant, "rows": [row], "latency": {"mpc_full": lat}, "best_law": best,
+            "times": (1.0, 1.0)}
+
+
+def test_a_stage_of_other_families_keeps_the_earlier_rows_and_one_of_the_same_replaces_them(
+        tmp_path):
+    import json
+
+    from hps_gym.analysis.half_truck.mpc import RUN, read_episodes, write
+
+    write(tmp_path, [_stage_result("paper", "bump", -10.0)], "first", 5.0, 1, ("bump",), 0.5)
+    write(tmp_path, [_stage_result("paper", "heldout", -20.0)], "second", 6.0, 1,
+          ("heldout",), 0.7)
+    meta = json.loads((tmp_path / RUN).read_text())
+    assert [s["command"] for s in meta["stages"]] == ["first", "second"]
+    assert [s["families"] for s in meta["stages"]] == [["bump"], ["heldout"]]
+    assert meta["stages"][1]["load_average_start"] == 0.7
+    rows = read_episodes(tmp_path / "mpc_episodes.csv")
+    assert [(r["family"], r["return"]) for r in rows] == [("bump", -10.0), ("heldout", -20.0)]
+    write(tmp_path, [_stage_result("paper", "bump", -30.0)], "third", 7.0, 1, ("bump",), None)
+    meta = json.loads((tmp_path / RUN).read_text())
+    assert [s["command"] for s in meta["stages"]] == ["second", "third"]
+    rows = read_episodes(tmp_path / "mpc_episodes.csv")
+    assert [(r["family"], r["return"]) for r in rows] == [("heldout", -20.0), ("bump", -30.0)]
+    # another tuning (another best law) replaces every earlier stage
+    write(tmp_path, [_stage_result("paper", "iso", -40.0, best="other")], "fourth", 8.0, 1,
+          ("iso",), None)
+    meta = json.loads((tmp_path / RUN).read_text())
+    assert [s["command"] for s in meta["stages"]] == ["fourth"]
+    assert [r["family"] for r in read_episodes(tmp_path / "mpc_episodes.csv")] == ["iso"]
+
+
+def test_mpc_families_parse_and_a_bad_one_is_named():
+    from hps_gym.analysis.half_truck.job import main
+    from hps_gym.analysis.half_truck.mpc import parse_families, stage_scenarios
+
+    assert parse_families("evaluation") == ("sine", "bump", "iso")
+    assert parse_families("heldout, sine") == ("sine", "heldout")
+    with pytest.raises(ValueError, match="moon.*valid: sine, bump, iso, heldout"):
+        parse_families("sine,moon")
+    with pytest.raises(SystemExit, match="--mpc-families.*moon"):
+        main(["--mpc", "--mpc-families", "moon", "--out", "unused", "--quiet"])
+    scen = stage_scenarios(("bump", "heldout"), 1)
+    assert {s.family for s in scen} == {"bump", "heldout"}
+    assert len([s for s in scen if s.family == "heldout"]) == 12  # 4 roads x 3 payloads
+
+
+def test_all_stratifies_the_evaluation_families_only():
+    from hps_gym.analysis.half_truck.mpc import comparison
+
+    def row(c, fam, ret):
+        return {"controller": c, "plant": "paper", "family": fam, "road": "r", "load": "full",
+                "seed": 0, "return": ret}
+
+    rows = [row("passive", "bump", -100.0), row("a", "bump", -80.0),
+            row("passive", "heldout", -100.0), row("a", "heldout", -10.0)]
+    assert comparison(rows, "paper", "all", "a", "passive")[0] == pytest.approx(20.0)
+    assert comparison(rows, "paper", "heldout", "a", "passive")[0] == pytest.approx(90.0)
+
+
 def test_the_mpc_stage_needs_the_tuning_record(tmp_path):
     from hps_gym.analysis.half_truck.job import main
 

@@ -181,6 +181,10 @@ def _parse(argv: Sequence[str]) -> argparse.Namespace:
     p.add_argument("--mpc-seeds", type=int, default=1, choices=range(1, suite.N_SEEDS + 1),
                    metavar=f"1-{suite.N_SEEDS}",
                    help="road seeds per road of the MPC rows (default 1)")
+    p.add_argument("--mpc-families", default="evaluation", metavar="FAMILIES",
+                   help="comma-separated families of the MPC rows: sine, bump, iso, heldout, "
+                        "or evaluation for the first three (default: evaluation); the rows "
+                        "of other families already in OUT are kept")
     p.add_argument("--agent", dest="agents", action="append", default=None, metavar="SPEC",
                    help="a half-truck agent to evaluate, by shipped name or exported folder "
                         "(repeatable; default: " + ", ".join(pol.DEFAULT_AGENTS) + ", when "
@@ -255,15 +259,20 @@ def _main_mpc(args: argparse.Namespace, plants: Sequence[str], jobs: int, comman
               ) -> int:
     from hps_gym.analysis.half_truck import mpc
 
+    try:
+        families = mpc.parse_families(args.mpc_families)
+    except ValueError as err:
+        raise SystemExit(f"{PROG}: --mpc-families: {err}") from None
     run_json = Path(args.out) / "run.json"
     if not run_json.is_file():
         raise SystemExit(f"{PROG}: --mpc needs {run_json} (the laws' gains): run the job "
                          f"without --mpc first")
     records = tuning_records(run_json, plants)
-    work = [(p, records[p], args.mpc_seeds, args.quiet) for p in plants]
-    t0 = time.perf_counter()
+    work = [(p, records[p], args.mpc_seeds, families, args.quiet) for p in plants]
+    t0, load = time.perf_counter(), mpc.load_average()
     results = map_plants(mpc.run_plant, work, jobs)
-    mpc.write(args.out, results, command, time.perf_counter() - t0, args.mpc_seeds)
+    mpc.write(args.out, results, command, time.perf_counter() - t0, args.mpc_seeds,
+              families, load)
     path = render(args.out) if (Path(args.out) / "summary.csv").is_file() else None
     print(f"MPC rows: {(Path(args.out) / mpc.EPISODES).resolve()}"
           + (f"; report: {path.resolve()}" if path else ""))

@@ -2,17 +2,24 @@
 
 The fast MPC (:class:`hps_gym.optimal.half_truck.HalfTruckMPC`, 20 steps, full state) with
 each road preview of :data:`hps_gym.optimal.half_truck.PREVIEWS`, the road beyond the
-preview held flat or predicted by AR(2) (:data:`VARIANTS`), runs on the evaluation
-families' episodes of the first ``seeds`` road seeds, beside passive, the plant's best law
+preview held flat or predicted by AR(2) (:data:`VARIANTS`), runs on the episodes of the
+first ``seeds`` road seeds of the families asked for (:data:`FAMILIES`: the evaluation
+families by default, the held-out family on request), beside passive, the plant's best law
 and its wheelbase-preview law with the gains of the committed tuning record
 (``run.json``), so every row is paired on the same episodes. At 10-20 ms per control step
 it is the costly part of the half-truck evaluation; it writes its own files beside the
 report (:data:`EPISODES`, :data:`RUN`) and the report reads them. Needs CasADi
 (``pip install hps-gym[optimal]``).
 
+A run of some families is a *stage*. :func:`write` keeps the rows and the record of an
+earlier stage in the same folder when it ran other families, the same plants and the same
+best laws (the same tuning); any other earlier stage is replaced. :data:`RUN` lists the
+stages, each with its command, families, seeds, times and latency.
+
 Comparisons are paired per episode (road, payload and seed) with a 95 % Student-t
 interval over the episodes, n the episodes: with one road seed there are no seed means
-to take an interval over.
+to take an interval over. ``all`` stratifies the evaluation families only, as the
+report's tables do; the held-out family is its own column.
 """
 
 from __future__ import annotations
@@ -28,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from hps_gym.analysis import suite
 from hps_gym.analysis.half_truck import policies as pol
 from hps_gym.analysis.half_truck import scenarios
 from hps_gym.analysis.half_truck.rollout import TERMS, run
@@ -38,8 +46,9 @@ from hps_gym.analysis.statistics import objective_pair, stratified, t_interval
 from hps_gym.files import write_atomic
 from hps_gym.optimal.road_prediction import AR_ROAD
 
-__all__ = ["EPISODES", "HORIZON", "PAIRS", "RUN", "VARIANTS", "comparison", "mpc_policies",
-           "read_episodes", "run_plant", "write"]
+__all__ = ["EPISODES", "FAMILIES", "HORIZON", "PAIRS", "RUN", "VARIANTS", "comparison",
+           "mpc_policies", "parse_families", "read_episodes", "run_plant", "stage_scenarios",
+           "write"]
 
 EPISODES = "mpc_episodes.csv"
 """The MPC stage's episode rows (one per controller and episode)."""
@@ -47,6 +56,10 @@ RUN = "mpc_run.json"
 """The MPC stage's command, times and per-step latency."""
 HORIZON = 20
 """Control steps of the MPC's horizon (the quarter car's fast MPC's)."""
+FAMILIES = suite.ALL_FAMILIES
+"""The families the MPC stage can run: the evaluation families and ``heldout``."""
+DEFAULT_FAMILIES = suite.FAMILIES
+"""The families of a stage run without ``--mpc-families``."""
 VARIANTS: tuple[tuple[str, str, Mapping[str, float], str], ...] = (
     ("mpc_full", "full", {}, "MPC, full preview (full state)"),
     ("mpc_wheelbase_ar2", "wheelbase", AR_ROAD,
@@ -105,15 +118,39 @@ def mpc_policies(record: Mapping[str, Any], latency: dict[str, list[Any]]) -> li
     return out
 
 
-def run_plant(args: tuple[str, Mapping[str, Any], int, bool]) -> dict[str, Any]:
-    """The MPC stage of one plant (``(plant, tuning record, seeds, quiet)``)."""
+def parse_families(text: str) -> tuple[str, ...]:
+    """The families of a comma-separated list (``"evaluation"`` for the evaluation
+    families), in :data:`FAMILIES` order.
+
+    Raises:
+        ValueError: an unknown family (named, with the valid ones) or an empty list.
+    """
+    names = [x.strip() for x in text.split(",") if x.strip()]
+    wanted = {f for x in names for f in (DEFAULT_FAMILIES if x == "evaluation" else (x,))}
+    bad = sorted(wanted - set(FAMILIES))
+    if bad or not wanted:
+        raise ValueError(f"unknown MPC families {bad or [text]}; valid: "
+                         f"{', '.join(FAMILIES)} or evaluation")
+    return tuple(f for f in FAMILIES if f in wanted)
+
+
+def stage_scenarios(families: Sequence[str], seeds: int) -> list[Any]:
+    """The half-truck episodes of ``families`` (:data:`FAMILIES`), first ``seeds`` road
+    seeds."""
+    scen = [s for s in scenarios.evaluation(seeds) if s.family in families]
+    return scen + (scenarios.heldout(seeds) if "heldout" in families else [])
+
+
+def run_plant(args: tuple[str, Mapping[str, Any], int, Sequence[str], bool]
+              ) -> dict[str, Any]:
+    """The MPC stage of one plant (``(plant, tuning record, seeds, families, quiet)``)."""
     from threadpoolctl import threadpool_limits
 
-    plant, record, seeds, quiet = args
+    plant, record, seeds, families, quiet = args
     t0, c0 = time.perf_counter(), time.process_time()
     latency: dict[str, list[Any]] = {}
     with threadpool_limits(limits=1):
-        scen = scenarios.evaluation(seeds)
+        scen = stage_scenarios(families, seeds)
         rows = run(mpc_policies(record, latency), scen, plant, progress=not quiet)
     steps = {k: np.array([t for b in batches for m in b.mpcs for t in m.step_times[1:]])
              for k, batches in latency.items()}
@@ -128,21 +165,41 @@ def run_plant(args: tuple[str, Mapping[str, Any], int, bool]) -> dict[str, Any]:
 
 
 def write(out: str | Path, results: Sequence[Mapping[str, Any]], command: str,
-          wall_time: float, seeds: int) -> None:
-    """Write :data:`EPISODES` and :data:`RUN` into ``out``."""
+          wall_time: float, seeds: int, families: Sequence[str] = DEFAULT_FAMILIES,
+          load_average: float | None = None) -> None:
+    """Write :data:`EPISODES` and :data:`RUN` into ``out``: this stage's rows and record,
+    after those of the earlier stages it keeps (see the module)."""
     out = Path(out)
-    rows = [{k: r[k] for k in COLUMNS} for res in results for r in res["rows"]]
+    best = {res["plant"]: res["best_law"] for res in results}
+    stage = {"command": command, "families": list(families), "seeds": seeds,
+             "wall_time": round(wall_time, 1), "load_average_start": load_average,
+             "plant_times": {res["plant"]: [round(t, 1) for t in res["times"]]
+                             for res in results},
+             "latency": {res["plant"]: res["latency"] for res in results}}
+    kept, old_rows = _kept_stages(out, best, families)
+    fams = {f for s in kept for f in s["families"]}
+    rows = [{k: r[k] for k in COLUMNS} for r in old_rows if r["family"] in fams]
+    rows += [{k: r[k] for k in COLUMNS} for res in results for r in res["rows"]]
+    meta = {"horizon": HORIZON, "best_law": best, "stages": [*kept, stage]}
     write_atomic(out / EPISODES, csv_text(rows, COLUMNS))
-    meta = {"command": command, "wall_time": round(wall_time, 1), "seeds": seeds,
-            "horizon": HORIZON, "load_average_start": _load(),
-            "plant_times": {res["plant"]: [round(t, 1) for t in res["times"]]
-                            for res in results},
-            "best_law": {res["plant"]: res["best_law"] for res in results},
-            "latency": {res["plant"]: res["latency"] for res in results}}
     write_atomic(out / RUN, json.dumps(meta, indent=1) + "\n")
 
 
-def _load() -> float | None:
+def _kept_stages(out: Path, best: Mapping[str, str], families: Sequence[str]
+                 ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """The earlier stages in ``out`` that a new stage of ``families`` keeps, and the
+    earlier episode rows."""
+    if not (out / RUN).is_file() or not (out / EPISODES).is_file():
+        return [], []
+    meta = json.loads((out / RUN).read_text())
+    if meta.get("best_law") != dict(best) or meta.get("horizon") != HORIZON:
+        return [], []
+    kept = [s for s in meta.get("stages", []) if not set(s["families"]) & set(families)]
+    return kept, read_episodes(out / EPISODES)
+
+
+def load_average() -> float | None:
+    """The 1-minute load average (None where the platform has none)."""
     try:
         import os
 
@@ -187,13 +244,15 @@ def _paired(rows: Sequence[Mapping[str, Any]], a: str, b: str, metric: str) -> l
 def comparison(rows: Sequence[Mapping[str, Any]], plant: str, family: str, a: str, b: str,
                metric: str = "objective") -> tuple[float, float, float, int]:
     """Controller a against b on one plant and family, paired per episode: (mean, 95 %
-    low, high, n episodes). ``"all"`` stratifies the evaluation families (equal weights).
+    low, high, n episodes). ``"all"`` stratifies the evaluation families among the rows
+    (equal weights; not ``heldout``).
 
     ``metric``: ``"objective"`` or ``"rear_objective"`` (differences of the scores against
     passive [% points]) or a metric column (its paired % change, geometric mean).
     """
     pick = [r for r in rows if r["plant"] == plant]
-    fams = sorted({r["family"] for r in pick}) if family == "all" else [family]
+    fams = sorted({r["family"] for r in pick} & set(suite.FAMILIES)) if family == "all" \
+        else [family]
     groups = {f: _paired([r for r in pick if r["family"] == f], a, b, metric) for f in fams}
     e = stratified(groups) if len(groups) > 1 else t_interval(groups[fams[0]])
     if metric in ("objective", "rear_objective"):
@@ -227,60 +286,82 @@ def _fmt(e: tuple[float, float, float, int], unit: str, better: str) -> str:
     return f"{mean:+.1f}{interval}{suffix} (n = {n}, {verdict(est)})"
 
 
+def _stage_sentence(stage: Mapping[str, Any]) -> str:
+    """Which command made a stage's rows, on which families, in how long."""
+    if "load_average_start" in stage:
+        load = f"load average {stage['load_average_start']} at its start"
+    else:
+        load = f"load average {stage['load_average_end']} when it finished"
+    seeds = stage["seeds"]
+    return (f"`{stage['command']}` ({', '.join(stage['families'])}; {seeds} road "
+            f"seed{'s' if seeds > 1 else ''} per road; {stage['wall_time']:.0f} s wall time, "
+            f"{load})")
+
+
 def section(rows: Sequence[Mapping[str, Any]], meta: Mapping[str, Any]) -> list[str]:
     """The report's MPC section (Markdown lines) from :data:`EPISODES` rows and
     :data:`RUN`'s record."""
-    fams = [f for f in ("sine", "bump", "iso") if any(r["family"] == f for r in rows)]
+    fams = [f for f in FAMILIES if any(r["family"] == f for r in rows)]
+    stages = meta["stages"]
     out = ["## Two-valve MPC and what the wheelbase preview buys it", "",
-           f"Generated by `{meta['command']}` ({meta['wall_time']:.0f} s wall time, load "
-           f"average {meta['load_average_start']} at its start; files `{EPISODES}` and "
-           f"`{RUN}`). The fast MPC (`hps_gym.optimal.half_truck.HalfTruckMPC`: "
-           f"{meta['horizon']} steps, 3 Gauss-Newton QPs per step, the exact state of the "
-           "truck) with the road both tires will feel (`full`), only what the front axle "
-           "has already driven over (`wheelbase`: the rear tire's road a wheelbase ahead of "
-           "it) or neither (`none`). What the preview does not give is held flat (`mpc_none`"
-           ", `mpc_wheelbase`) or predicted from the road driven by the AR(2) model of "
-           "`hps_gym.optimal.road_prediction.AR_ROAD` (`_ar2`: the front tire's road from "
-           "its own history, the rear beyond the wheelbase from the front's). They run "
+           "Generated by " + "; and by ".join(map(_stage_sentence, stages)) + f". Files "
+           f"`{EPISODES}` and `{RUN}`. The fast MPC (`hps_gym.optimal.half_truck."
+           f"HalfTruckMPC`: {meta['horizon']} steps, 3 Gauss-Newton QPs per step, the exact "
+           "state of the truck) with the road both tires will feel (`full`), only what the "
+           "front axle has already driven over (`wheelbase`: the rear tire's road a wheelbase "
+           "ahead of it) or neither (`none`). What the preview does not give is held flat "
+           "(`mpc_none`, `mpc_wheelbase`) or predicted from the road driven by the AR(2) "
+           "model of `hps_gym.optimal.road_prediction.AR_ROAD` (`_ar2`: the front tire's road "
+           "from its own history, the rear beyond the wheelbase from the front's). They run "
            "beside passive, the plant's best law and its wheelbase-preview law, on the "
-           "evaluation families' episodes of "
-           f"{meta['seeds']} road seed{'s' if meta['seeds'] > 1 else ''} per road. With one "
-           "seed the intervals are 95 % Student-t over the episodes (roads x payloads), "
-           "paired per episode, `all` stratified over the families; n is episodes, not the "
-           "seeds of the tables above.", ""]
+           "episodes of the road seeds above. With one seed the intervals are 95 % Student-t "
+           "over the episodes (roads x payloads), paired per episode, `all` stratified over "
+           "the evaluation families (the held-out family is its own column); n is episodes, "
+           "not the seeds of the tables above.", ""]
     for plant in [p for p in ("paper", "field") if any(r["plant"] == p for r in rows)]:
-        prow = [r for r in rows if r["plant"] == plant]
-        best = meta["best_law"][plant]
-        keys = [best, pol.preview_key(best), *(v[0] for v in VARIANTS)]
-        labels = {r["controller"]: r["controller"] for r in prow}
-        out += [f"### {plant} plant", "", "Objective [% of passive, higher is better]:", "",
-                "| controller | " + " | ".join(fams) + " | all |",
-                "|---|" + "---|" * (len(fams) + 1)]
-        for k in keys:
-            if k not in labels:
-                continue
-            cells = [_cell(comparison(prow, plant, f, k, "passive")) for f in [*fams, "all"]]
+        out += _plant_section([r for r in rows if r["plant"] == plant], plant, fams,
+                              meta["best_law"][plant], stages)
+    return out
+
+
+def _plant_section(prow: Sequence[Mapping[str, Any]], plant: str, fams: Sequence[str],
+                   best: str, stages: Sequence[Mapping[str, Any]]) -> list[str]:
+    """One plant's part of :func:`section`."""
+    keys = [best, pol.preview_key(best), *(v[0] for v in VARIANTS)]
+    present = {r["controller"] for r in prow}
+    evals = [f for f in fams if f in suite.FAMILIES]
+    cols = [*fams, "all"] if evals else list(fams)
+    out = [f"### {plant} plant", "", "Objective [% of passive, higher is better]:", "",
+           "| controller | " + " | ".join(cols) + " |", "|---|" + "---|" * len(cols)]
+    for k in keys:
+        if k in present:
+            cells = [_cell(comparison(prow, plant, f, k, "passive")) for f in cols]
             out.append(f"| `{k}` | " + " | ".join(cells) + " |")
-        lat = meta["latency"][plant]
-        out += ["", "Step time of the MPC (the whole `predict` after each episode's first "
-                "step): " + "; ".join(
+    for stage in stages:
+        lat = stage["latency"][plant]
+        out += ["", f"Step time of the MPC on {', '.join(stage['families'])} (the whole "
+                "`predict` after each episode's first step): " + "; ".join(
                     f"`{k}` p50 {v['p50_ms']:.1f} ms, p99 {v['p99_ms']:.1f} ms, max "
                     f"{v['max_ms']:.1f} ms over {v['steps']} steps ({v['failed_steps']} "
-                    "failed QP steps)" for k, v in lat.items()) + ".", ""]
+                    "failed QP steps)" for k, v in lat.items()) + "."]
+    out.append("")
+    if evals:
         for a, b, what in (*PAIRS, ("mpc_full", best, "the full-preview MPC over the best law"),
                            ("mpc_none_ar2", best, "the MPC without preview over the best law")):
-            out.append(f"- **{what}** (`{a}` against `{b}`), on all families: " + "; ".join(
-                f"{_NAMES[m]} {_fmt(comparison(prow, plant, 'all', a, b, m), u, bt)}"
-                for m, u, bt in SECTION_METRICS) + ".")
-        a, b, _ = PAIRS[0]
-        out += ["", f"Per family, the wheelbase preview's effect on the MPC (`{a}` against "
-                f"`{b}`):", ""]
-        for f in fams:
-            out.append(f"- {f}: " + "; ".join(
-                f"{_NAMES[m]} {_fmt(comparison(prow, plant, f, a, b, m), u, bt)}"
-                for m, u, bt in SECTION_METRICS) + ".")
-        out.append("")
-    return out
+            out.append(f"- **{what}** (`{a}` against `{b}`), on all evaluation families: "
+                       + _metrics(prow, plant, "all", a, b) + ".")
+    a, b, _ = PAIRS[0]
+    out += ["", f"Per family, the wheelbase preview's effect on the MPC (`{a}` against "
+            f"`{b}`):", ""]
+    out += [f"- {f}: {_metrics(prow, plant, f, a, b)}." for f in fams]
+    return [*out, ""]
+
+
+def _metrics(rows: Sequence[Mapping[str, Any]], plant: str, family: str, a: str, b: str
+             ) -> str:
+    """Every metric of :data:`SECTION_METRICS`, a against b."""
+    return "; ".join(f"{_NAMES[m]} {_fmt(comparison(rows, plant, family, a, b, m), u, bt)}"
+                     for m, u, bt in SECTION_METRICS)
 
 
 def _cell(e: tuple[float, float, float, int]) -> str:

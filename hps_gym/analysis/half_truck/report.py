@@ -98,7 +98,7 @@ def _absent(run: Mapping[str, Any], mpc: bool = False) -> list[str]:
     out = ["**The MPC and the ceiling**: the two-valve MPC with and without wheelbase "
            "preview is evaluated by its own stage (`--mpc`, at tens of milliseconds a control "
            "step), on "
-           "one road seed of the evaluation families, in the section \"Two-valve MPC\" "
+           "one road seed of each family it ran, in the section \"Two-valve MPC\" "
            "below" + ("" if mpc else " (not run for this report)") + ". The offline "
            "ceiling is not computed on these 13-23 s episodes (an episode-long IPOPT "
            "problem); its study on short episodes is docs/optimal/half_truck_ceiling.md, so "
@@ -326,6 +326,6 @@ def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[st
         from hps_gym.analysis.half_truck.mpc import section
 
         out += section(*mpc)
-    out += ["## Regenerate", "", "```", run["command"], *([mpc[1]["command"]] if mpc else []),
-            "```", ""]
+    stages = [s["command"] for s in mpc[1]["stages"]] if mpc else []
+    out += ["## Regenerate", "", "```", run["command"], *stages, "```", ""]
     return "\n".join(out)
