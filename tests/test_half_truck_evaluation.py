@@ -225,6 +225,28 @@ def test_environment_doc_quotes_the_committed_findings():
             assert held > 2 * with_ar > 0, (plant, metric)
 
 
+def test_the_committed_mpc_rows_are_of_today_s_episodes_and_tuning():
+    """The MPC stage's episodes: their passive returns are today's (what ``--mpc`` checks
+    before it keeps a stage), and the law rows beside the MPC are the committed tuning's
+    best law and its wheelbase-preview law."""
+    from hps_gym.analysis.half_truck import mpc, mpc_stages, policies
+    from hps_gym.analysis.half_truck.job import mpc_stage
+
+    rows, meta = mpc_stage(COMMITTED)
+    tuning = json.loads((COMMITTED / "run.json").read_text())["tuning"]
+    assert meta["best_law"] == {p: r["best_law"] for p, r in tuning.items()}
+    scen = [s for st in meta["stages"] for s in mpc.stage_scenarios(st["families"],
+                                                                    st["seeds"])]
+    fresh = []
+    for plant, record in tuning.items():
+        passive = [p for p in policies.policies(record) if p.key == "passive"]
+        fresh += ht_rollout.run(passive, scen, plant, progress=False)
+    mpc_stages.check_reproduced(rows, fresh)
+    for plant, best in meta["best_law"].items():
+        laws = {r["controller"] for r in rows if r["plant"] == plant} - mpc_stages.MPC_KEYS
+        assert laws == {"passive", best, policies.preview_key(best)}, plant
+
+
 def test_cli_rejects_an_unknown_model_naming_the_valid_ones():
     from hps_gym.analysis import main_job
 
@@ -240,6 +262,35 @@ def test_half_truck_job_rejects_an_unknown_plant():
     with pytest.raises(SystemExit) as err:
         job.main(["--plants", "moon", "--out", "unused"])
     assert "moon" in str(err.value) and "paper" in str(err.value)
+
+
+def test_a_ceiling_study_is_refused_when_missing_or_made_with_another_law(tmp_path):
+    from hps_gym.analysis.half_truck.job import ceiling_study, check_ceiling
+
+    with pytest.raises(SystemExit, match="no ceiling study"):
+        ceiling_study(tmp_path / "none.json", ["paper"])
+    path = tmp_path / "study.json"
+    path.write_text(json.dumps({"command": "c", "rows": [
+        {"plant": "paper", "best_law": "skyhook_continuous"}]}))
+    with pytest.raises(SystemExit, match=r"no rows of \['field'\]"):
+        ceiling_study(path, ["paper", "field"])
+    study = ceiling_study(path, ["paper"])
+    assert study == {"source": str(path), "command": "c", "added": [],
+                     "rows": [{"plant": "paper", "best_law": "skyhook_continuous"}]}
+    check_ceiling(study, {"paper": {"best_law": "skyhook_continuous"}})
+    with pytest.raises(SystemExit, match="paper plant's skyhook_continuous.*best law is "
+                                         "groundhook"):
+        check_ceiling(study, {"paper": {"best_law": "groundhook"}})
+
+
+def test_the_committed_report_shows_the_ceiling_study_per_plant_and_family():
+    from hps_gym.optimal.study.half_truck_ceiling import family_table
+
+    run = json.loads((COMMITTED / "run.json").read_text())
+    study = json.loads((ROOT / run["ceiling_study"]["source"]).read_text())
+    assert run["ceiling_study"]["rows"] == study["rows"]
+    text = (COMMITTED / "evaluation.md").read_text()
+    assert "\n".join(family_table(study["rows"])) in text
 
 
 def test_tuning_reuses_the_committed_records_of_this_versions_roads(tmp_path):

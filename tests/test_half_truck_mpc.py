@@ -246,43 +246,66 @@ def test_mpc_rows_pair_per_episode():
     assert mean == pytest.approx((10.0 + 50.0) / 2)
 
 
-def _stage_result(plant: str, family: str, ret: float, best: str = "law") -> dict:
+def _row(controller: str, family: str, ret: float, plant: str = "paper") -> dict:
     from hps_gym.analysis.half_truck.mpc import COLUMNS
 
     row = dict.fromkeys(COLUMNS, 1.0)
-    row.update(controller="mpc_full", plant=plant, family=family, road=f"{family} road",
+    row.update(controller=controller, plant=plant, family=family, road=f"{family} road",
                load="full", seed=0, **{"return": ret})
+    return row
+
+
+def _result(family: str, ret: float) -> dict:
     lat = {"steps": 10, "p50_ms": 1.0, "p99_ms": 2.0, "max_ms": 3.0, "failed_steps": 0}
-    return {"plant": plant, "rows": [row], "latency": {"mpc_full": lat}, "best_law": best,
-            "times": (1.0, 1.0)}
+    return {"plant": "paper", "rows": [_row("mpc_full", family, ret)],
+            "latency": {"mpc_full": lat}, "times": (1.0, 1.0)}
 
 
-def test_a_stage_of_other_families_keeps_the_earlier_rows_and_one_of_the_same_replaces_them(
-        tmp_path):
+def test_a_stage_keeps_the_mpc_rows_of_other_families_and_reruns_every_law_row(tmp_path):
     import json
 
-    from hps_gym.analysis.half_truck.mpc import RUN, read_episodes, write
+    from hps_gym.analysis.half_truck import mpc_stages
+    from hps_gym.analysis.half_truck.mpc import RUN, read_episodes
 
-    write(tmp_path, [_stage_result("paper", "bump", -10.0)], "first", 5.0, 1, ("bump",), 0.5)
-    write(tmp_path, [_stage_result("paper", "heldout", -20.0)], "second", 6.0, 1,
-          ("heldout",), 0.7)
+    def stage(command, families):
+        return {"command": command, "families": list(families), "seeds": 1,
+                "wall_time": 1.0, "load_average_start": 0.5}
+
+    laws = [_row("passive", "bump", -100.0), _row("law", "bump", -50.0)]
+    mpc_stages.write(tmp_path, [_result("bump", -10.0)], laws, [], [],
+                     stage("first", ["bump"]), {"paper": "law"})
+    kept, rows = mpc_stages.earlier(tmp_path, ["heldout"], ["paper"])
+    assert [s["command"] for s in kept] == ["first"]
+    assert {(r["controller"], r["return"]) for r in rows} == {
+        ("mpc_full", -10.0), ("passive", -100.0), ("law", -50.0)}
+    assert mpc_stages.earlier(tmp_path, ["heldout"], ["paper", "field"]) == ([], [])
+    assert mpc_stages.earlier(tmp_path, ["bump", "iso"], ["paper"]) == ([], [])
+    # the next stage's law rows (another tuning: another law) replace the earlier ones
+    laws = [_row("passive", "bump", -100.0), _row("other", "bump", -40.0),
+            _row("passive", "heldout", -200.0), _row("other", "heldout", -90.0)]
+    mpc_stages.check_reproduced(rows, laws)
+    mpc_stages.write(tmp_path, [_result("heldout", -20.0)], laws, kept, rows,
+                     stage("second", ["heldout"]), {"paper": "other"})
     meta = json.loads((tmp_path / RUN).read_text())
     assert [s["command"] for s in meta["stages"]] == ["first", "second"]
-    assert [s["families"] for s in meta["stages"]] == [["bump"], ["heldout"]]
-    assert meta["stages"][1]["load_average_start"] == 0.7
-    rows = read_episodes(tmp_path / "mpc_episodes.csv")
-    assert [(r["family"], r["return"]) for r in rows] == [("bump", -10.0), ("heldout", -20.0)]
-    write(tmp_path, [_stage_result("paper", "bump", -30.0)], "third", 7.0, 1, ("bump",), None)
-    meta = json.loads((tmp_path / RUN).read_text())
-    assert [s["command"] for s in meta["stages"]] == ["second", "third"]
-    rows = read_episodes(tmp_path / "mpc_episodes.csv")
-    assert [(r["family"], r["return"]) for r in rows] == [("heldout", -20.0), ("bump", -30.0)]
-    # another tuning (another best law) replaces every earlier stage
-    write(tmp_path, [_stage_result("paper", "iso", -40.0, best="other")], "fourth", 8.0, 1,
-          ("iso",), None)
-    meta = json.loads((tmp_path / RUN).read_text())
-    assert [s["command"] for s in meta["stages"]] == ["fourth"]
-    assert [r["family"] for r in read_episodes(tmp_path / "mpc_episodes.csv")] == ["iso"]
+    assert meta["best_law"] == {"paper": "other"}
+    assert meta["stages"][1]["latency"]["paper"]["mpc_full"]["p99_ms"] == 2.0
+    got = [(r["family"], r["controller"], r["return"])
+           for r in read_episodes(tmp_path / "mpc_episodes.csv")]
+    assert got == [("bump", "mpc_full", -10.0), ("bump", "passive", -100.0),
+                   ("bump", "other", -40.0), ("heldout", "passive", -200.0),
+                   ("heldout", "other", -90.0), ("heldout", "mpc_full", -20.0)]
+
+
+def test_an_earlier_stage_whose_passive_rows_are_not_reproduced_is_refused():
+    from hps_gym.analysis.half_truck.mpc_stages import check_reproduced
+
+    old = [_row("passive", "bump", -100.0), _row("mpc_full", "bump", -10.0)]
+    check_reproduced(old, [_row("passive", "bump", -100.0004)])  # 6 significant digits
+    with pytest.raises(SystemExit, match="returns -100.0, rerun now -101.0.*stale"):
+        check_reproduced(old, [_row("passive", "bump", -101.0)])
+    with pytest.raises(SystemExit, match="rerun now None"):
+        check_reproduced(old, [_row("passive", "iso", -100.0)])
 
 
 def test_mpc_families_parse_and_a_bad_one_is_named():
@@ -334,6 +357,26 @@ def test_the_committed_ceiling_study_is_its_record_rendered():
     for row in record["rows"]:
         assert row["ceiling"] >= max(row[k] for k in cols[:-1] if k in row) - 1e-9
         assert closed(row, "ceiling") == pytest.approx(1.0)
+
+
+def test_the_headroom_per_family_averages_each_family_s_episodes():
+    from hps_gym.optimal.study.half_truck_ceiling import EPISODES, FAMILIES, family_table
+
+    assert sorted(FAMILIES.values()) == ["bump", "iso", "sine"]
+    bump = next(name for name, _, _ in EPISODES if FAMILIES[name] == "bump")
+    sine = next(name for name, _, _ in EPISODES if FAMILIES[name] == "sine")
+
+    def row(episode, law):
+        return {"plant": "paper", "episode": episode, "load": "full", "passive": -100.0,
+                "best_fixed": -50.0, "law": law, "law_wheelbase": -50.0, "mpc_none": -50.0,
+                "mpc_wheelbase": -50.0, "mpc_full": -50.0, "ceiling": -10.0}
+
+    rows = [row(bump, -30.0), row(bump, -10.0), row(sine, -70.0)]  # closes 0.5, 1, -0.5
+    lines = family_table(rows)
+    assert lines[0] == "| plant | controller | sine | bump | iso | all |"
+    law = next(x for x in lines if x.startswith("| paper | law |"))
+    assert law == ("| paper | law | -0.50 (-0.50 to -0.50, n = 1) | +0.75 (+0.50 to +1.00, "
+                   "n = 2) | n/a | +0.33 (-0.50 to +1.00, n = 3) |")
 
 
 def test_agent_rows_are_added_on_their_plants_and_read_na_elsewhere():

@@ -33,7 +33,8 @@ from hps_gym.analysis.report import csv_text
 from hps_gym.files import write_atomic
 from hps_gym.plugins import agent_loaders
 
-__all__ = ["PROG", "main", "mpc_stage", "render", "run_plant", "tuning_records", "write"]
+__all__ = ["PROG", "ceiling_study", "check_ceiling", "main", "mpc_stage", "render",
+           "run_plant", "tuning_records", "write"]
 
 PROG = "hps-gym evaluate --model half_truck"
 DEFAULT_OUT = "evaluation-report/half_truck"
@@ -78,9 +79,12 @@ def run_plant(args: tuple[Any, ...]) -> dict[str, Any]:
 
 
 def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall_time: float,
-          jobs: int, seeds: int, tuning_from: str | None = None) -> Path:
+          jobs: int, seeds: int, tuning_from: str | None = None,
+          ceiling: dict[str, Any] | None = None) -> Path:
     """Write the report's four files from the plants' results; returns the Markdown path
-    (``tuning_from``: the run.json whose tuning the job reused, recorded in run.json)."""
+    (``tuning_from``: the run.json whose tuning the job reused, recorded in run.json;
+    ``ceiling``: the ceiling study of :func:`ceiling_study`, checked against the plants'
+    best laws and recorded in run.json)."""
     from hps_gym.analysis.rollout import Policy
 
     out = Path(out)
@@ -108,6 +112,9 @@ def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall
             "tuning": {res["plant"]: res["record"] for res in results}}
     if tuning_from:
         meta["tuning_from"] = tuning_from
+    if ceiling:
+        check_ceiling(ceiling, meta["tuning"])
+        meta["ceiling_study"] = ceiling
     if gains:
         points = frontier.point_rows(train_rows)
         meta["frontier"] = {"grid": list(frontier.GRID), "roads": "training",
@@ -178,6 +185,11 @@ def _parse(argv: Sequence[str]) -> argparse.Namespace:
                    help="reuse the tuning records of a finished job's run.json (e.g. "
                         "docs/evaluation/half_truck/run.json) instead of tuning again; its "
                         "training and validation roads must be this version's")
+    p.add_argument("--ceiling", metavar="STUDY_JSON", default=None,
+                   help="the half-truck ceiling study's record (scripts/half_truck_ceiling.py; "
+                        "committed: docs/optimal/half_truck_ceiling.json), made with this "
+                        "job's tuning: the report shows its headroom closed per plant and "
+                        "family (copied into run.json)")
     p.add_argument("--mpc-seeds", type=int, default=1, choices=range(1, suite.N_SEEDS + 1),
                    metavar=f"1-{suite.N_SEEDS}",
                    help="road seeds per road of the MPC rows (default 1)")
@@ -218,12 +230,15 @@ def main(argv: Sequence[str] | None = None, command: str | None = None) -> int:
     for spec in agents:  # fail before the tuning, naming the agent
         pol.load_agent(spec)
     given = tuning_records(args.tuning, plants) if args.tuning else dict.fromkeys(plants)
+    ceiling = ceiling_study(args.ceiling, plants) if args.ceiling else None
+    if ceiling and args.tuning:  # fail before the rollouts
+        check_ceiling(ceiling, given)
     work = [(p, args.seeds, args.quiet, agents, not args.no_frontier, given[p])
             for p in plants]
     t0 = time.perf_counter()
     results = map_plants(run_plant, work, jobs)
     path = write(args.out, results, command or " ".join([PROG, *argv]),
-                 time.perf_counter() - t0, jobs, args.seeds, args.tuning)
+                 time.perf_counter() - t0, jobs, args.seeds, args.tuning, ceiling)
     print(f"Report: {Path(path).resolve()}")
     return 0
 
@@ -255,9 +270,42 @@ def tuning_records(run_json: str | Path, plants: Sequence[str]) -> dict[str, Any
     return {p: records[p] for p in plants}
 
 
+def ceiling_study(path: str | Path, plants: Sequence[str]) -> dict[str, Any]:
+    """The part of a ceiling study's record (``scripts/half_truck_ceiling.py``) that the
+    report shows: its source, command and the rows of ``plants``.
+
+    Raises:
+        SystemExit: the file is missing or has no row of one of ``plants``.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise SystemExit(f"{PROG}: no ceiling study {path}")
+    record = json.loads(path.read_text())
+    rows = [r for r in record.get("rows", []) if r.get("plant") in plants]
+    missing = [p for p in plants if not any(r["plant"] == p for r in rows)]
+    if missing:
+        raise SystemExit(f"{PROG}: the ceiling study {path} has no rows of {missing}")
+    return {"source": str(path), "command": record["command"],
+            "added": [a["command"] for a in record.get("added", [])], "rows": rows}
+
+
+def check_ceiling(study: dict[str, Any], records: dict[str, Any]) -> None:
+    """Refuse a ceiling study whose law is not the best law of the tuning ``records``.
+
+    Raises:
+        SystemExit: naming the plant and both laws.
+    """
+    for r in study["rows"]:
+        want = (records.get(r["plant"]) or {}).get("best_law")
+        if r["best_law"] != want:
+            raise SystemExit(f"{PROG}: the ceiling study {study['source']} ran the "
+                             f"{r['plant']} plant's {r['best_law']}, this job's best law is "
+                             f"{want}: run the study with this job's tuning (--gains)")
+
+
 def _main_mpc(args: argparse.Namespace, plants: Sequence[str], jobs: int, command: str
               ) -> int:
-    from hps_gym.analysis.half_truck import mpc
+    from hps_gym.analysis.half_truck import mpc, mpc_stages
 
     try:
         families = mpc.parse_families(args.mpc_families)
@@ -268,11 +316,21 @@ def _main_mpc(args: argparse.Namespace, plants: Sequence[str], jobs: int, comman
         raise SystemExit(f"{PROG}: --mpc needs {run_json} (the laws' gains): run the job "
                          f"without --mpc first")
     records = tuning_records(run_json, plants)
-    work = [(p, records[p], args.mpc_seeds, families, args.quiet) for p in plants]
-    t0, load = time.perf_counter(), mpc.load_average()
+    kept, kept_rows = mpc_stages.earlier(args.out, families, plants)
+    stages = [*((s["families"], s["seeds"]) for s in kept), (families, args.mpc_seeds)]
+    t0, load = time.perf_counter(), mpc_stages.load_average()
+    _log(args.quiet)(f"the law rows of {[list(f) for f, _ in stages]} (every stage) ...")
+    laws = [r for p in plants for r in mpc_stages.law_rows(records[p], p, stages)]
+    try:
+        mpc_stages.check_reproduced(kept_rows, laws)
+    except SystemExit as err:
+        raise SystemExit(f"{PROG}: {err}") from None
+    work = [(p, args.mpc_seeds, families, args.quiet) for p in plants]
     results = map_plants(mpc.run_plant, work, jobs)
-    mpc.write(args.out, results, command, time.perf_counter() - t0, args.mpc_seeds,
-              families, load)
+    stage = {"command": command, "families": list(families), "seeds": args.mpc_seeds,
+             "wall_time": round(time.perf_counter() - t0, 1), "load_average_start": load}
+    mpc_stages.write(args.out, results, laws, kept, kept_rows, stage,
+                     {p: records[p]["best_law"] for p in plants})
     path = render(args.out) if (Path(args.out) / "summary.csv").is_file() else None
     print(f"MPC rows: {(Path(args.out) / mpc.EPISODES).resolve()}"
           + (f"; report: {path.resolve()}" if path else ""))

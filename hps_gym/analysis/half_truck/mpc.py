@@ -11,10 +11,9 @@ it is the costly part of the half-truck evaluation; it writes its own files besi
 report (:data:`EPISODES`, :data:`RUN`) and the report reads them. Needs CasADi
 (``pip install hps-gym[optimal]``).
 
-A run of some families is a *stage*. :func:`write` keeps the rows and the record of an
-earlier stage in the same folder when it ran other families, the same plants and the same
-best laws (the same tuning); any other earlier stage is replaced. :data:`RUN` lists the
-stages, each with its command, families, seeds, times and latency.
+A run of some families is a *stage* (:mod:`hps_gym.analysis.half_truck.mpc_stages`): the
+MPC rows of earlier stages of other families stay, and the law rows of every stage are
+rerun with the tuning of the newest.
 
 Comparisons are paired per episode (road, payload and seed) with a 95 % Student-t
 interval over the episodes, n the episodes: with one road seed there are no seed means
@@ -26,7 +25,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 import time
 from collections.abc import Mapping, Sequence
@@ -40,15 +38,13 @@ from hps_gym.analysis.half_truck import policies as pol
 from hps_gym.analysis.half_truck import scenarios
 from hps_gym.analysis.half_truck.rollout import TERMS, run
 from hps_gym.analysis.half_truck.tables import rear_objective_pair
-from hps_gym.analysis.report import csv_text
 from hps_gym.analysis.rollout import Policy
 from hps_gym.analysis.statistics import objective_pair, stratified, t_interval
-from hps_gym.files import write_atomic
 from hps_gym.optimal.road_prediction import AR_ROAD
 
-__all__ = ["EPISODES", "FAMILIES", "HORIZON", "PAIRS", "RUN", "VARIANTS", "comparison",
-           "mpc_policies", "parse_families", "read_episodes", "run_plant", "stage_scenarios",
-           "write"]
+__all__ = ["COLUMNS", "EPISODES", "FAMILIES", "HORIZON", "PAIRS", "RUN", "VARIANTS",
+           "comparison", "law_policies", "mpc_policies", "parse_families", "read_episodes",
+           "run_plant", "stage_scenarios"]
 
 EPISODES = "mpc_episodes.csv"
 """The MPC stage's episode rows (one per controller and episode)."""
@@ -103,13 +99,17 @@ class _MPCPolicy:
         return batch
 
 
-def mpc_policies(record: Mapping[str, Any], latency: dict[str, list[Any]]) -> list[Policy]:
-    """Passive, the plant's best law, its wheelbase-preview law (gains of ``record``, the
-    plant's tuning record) and the MPC rows; ``latency[key]`` collects each MPC row's
-    batch controllers (their step times)."""
-    base = [p for p in pol.policies(record)
-            if p.key in ("passive", record["best_law"], pol.preview_key(record["best_law"]))]
-    out = list(base)
+def law_policies(record: Mapping[str, Any]) -> list[Policy]:
+    """Passive, the plant's best law and its wheelbase-preview law (gains of ``record``,
+    the plant's tuning record): the rows the MPC rows are paired with."""
+    keys = ("passive", record["best_law"], pol.preview_key(record["best_law"]))
+    return [p for p in pol.policies(record) if p.key in keys]
+
+
+def mpc_policies(latency: dict[str, list[Any]]) -> list[Policy]:
+    """The MPC rows (:data:`VARIANTS`); ``latency[key]`` collects each row's batch
+    controllers (their step times). They read no tuning record."""
+    out = []
     for key, preview, road, label in VARIANTS:
         latency[key] = []
         out.append(Policy(key, label, _MPCPolicy(preview, road, latency[key]),
@@ -141,17 +141,17 @@ def stage_scenarios(families: Sequence[str], seeds: int) -> list[Any]:
     return scen + (scenarios.heldout(seeds) if "heldout" in families else [])
 
 
-def run_plant(args: tuple[str, Mapping[str, Any], int, Sequence[str], bool]
-              ) -> dict[str, Any]:
-    """The MPC stage of one plant (``(plant, tuning record, seeds, families, quiet)``)."""
+def run_plant(args: tuple[str, int, Sequence[str], bool]) -> dict[str, Any]:
+    """The MPC rows of one plant (``(plant, seeds, families, quiet)``), their latency and
+    the wall and CPU time [s]."""
     from threadpoolctl import threadpool_limits
 
-    plant, record, seeds, families, quiet = args
+    plant, seeds, families, quiet = args
     t0, c0 = time.perf_counter(), time.process_time()
     latency: dict[str, list[Any]] = {}
     with threadpool_limits(limits=1):
-        scen = stage_scenarios(families, seeds)
-        rows = run(mpc_policies(record, latency), scen, plant, progress=not quiet)
+        rows = run(mpc_policies(latency), stage_scenarios(families, seeds), plant,
+                   progress=not quiet)
     steps = {k: np.array([t for b in batches for m in b.mpcs for t in m.step_times[1:]])
              for k, batches in latency.items()}
     fails = {k: int(sum(m.failures for b in batches for m in b.mpcs))
@@ -160,52 +160,8 @@ def run_plant(args: tuple[str, Mapping[str, Any], int, Sequence[str], bool]
                "p99_ms": round(float(np.percentile(v, 99)) * 1e3, 2),
                "max_ms": round(float(v.max()) * 1e3, 2), "failed_steps": fails[k]}
            for k, v in steps.items()}
-    return {"plant": plant, "rows": rows, "latency": lat, "best_law": record["best_law"],
+    return {"plant": plant, "rows": rows, "latency": lat,
             "times": (time.perf_counter() - t0, time.process_time() - c0)}
-
-
-def write(out: str | Path, results: Sequence[Mapping[str, Any]], command: str,
-          wall_time: float, seeds: int, families: Sequence[str] = DEFAULT_FAMILIES,
-          load_average: float | None = None) -> None:
-    """Write :data:`EPISODES` and :data:`RUN` into ``out``: this stage's rows and record,
-    after those of the earlier stages it keeps (see the module)."""
-    out = Path(out)
-    best = {res["plant"]: res["best_law"] for res in results}
-    stage = {"command": command, "families": list(families), "seeds": seeds,
-             "wall_time": round(wall_time, 1), "load_average_start": load_average,
-             "plant_times": {res["plant"]: [round(t, 1) for t in res["times"]]
-                             for res in results},
-             "latency": {res["plant"]: res["latency"] for res in results}}
-    kept, old_rows = _kept_stages(out, best, families)
-    fams = {f for s in kept for f in s["families"]}
-    rows = [{k: r[k] for k in COLUMNS} for r in old_rows if r["family"] in fams]
-    rows += [{k: r[k] for k in COLUMNS} for res in results for r in res["rows"]]
-    meta = {"horizon": HORIZON, "best_law": best, "stages": [*kept, stage]}
-    write_atomic(out / EPISODES, csv_text(rows, COLUMNS))
-    write_atomic(out / RUN, json.dumps(meta, indent=1) + "\n")
-
-
-def _kept_stages(out: Path, best: Mapping[str, str], families: Sequence[str]
-                 ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
-    """The earlier stages in ``out`` that a new stage of ``families`` keeps, and the
-    earlier episode rows."""
-    if not (out / RUN).is_file() or not (out / EPISODES).is_file():
-        return [], []
-    meta = json.loads((out / RUN).read_text())
-    if meta.get("best_law") != dict(best) or meta.get("horizon") != HORIZON:
-        return [], []
-    kept = [s for s in meta.get("stages", []) if not set(s["families"]) & set(families)]
-    return kept, read_episodes(out / EPISODES)
-
-
-def load_average() -> float | None:
-    """The 1-minute load average (None where the platform has none)."""
-    try:
-        import os
-
-        return round(os.getloadavg()[0], 2)
-    except OSError:
-        return None
 
 
 def read_episodes(path: str | Path) -> list[dict[str, Any]]:

@@ -95,15 +95,19 @@ def _controllers(run: Mapping[str, Any]) -> list[str]:
 
 def _absent(run: Mapping[str, Any], mpc: bool = False) -> list[str]:
     """The paragraph naming what the report has no rows for."""
+    study = run.get("ceiling_study")
+    where = ("its study on short episodes from rest gives the headroom closed per plant and "
+             "family in the section \"The ceiling\" below" if study else
+             "its study on short episodes is docs/optimal/half_truck_ceiling.md (not given "
+             "to this run: `--ceiling`)")
     out = ["**The MPC and the ceiling**: the two-valve MPC with and without wheelbase "
            "preview is evaluated by its own stage (`--mpc`, at tens of milliseconds a control "
            "step), on "
            "one road seed of each family it ran, in the section \"Two-valve MPC\" "
            "below" + ("" if mpc else " (not run for this report)") + ". The offline "
            "ceiling is not computed on these 13-23 s episodes (an episode-long IPOPT "
-           "problem); its study on short episodes is docs/optimal/half_truck_ceiling.md, so "
-           "the ceiling columns of the quarter car's summary are left out of "
-           "`summary.csv`."]
+           f"problem); {where}, so the ceiling columns of the quarter car's summary are left "
+           "out of `summary.csv`."]
     skipped = [what for what, key in (("SB3 agents", "agents"),
                                       ("the passive frontier (the fixed-opening sweep and "
                                        "the frontier-gain columns)", "frontier"))
@@ -237,6 +241,24 @@ def headline(comparisons: Sequence[Row], run: Mapping[str, Any], plant: str) -> 
             f"family, the whole truck's objective is {per}.")
 
 
+def _ceiling_section(study: Mapping[str, Any]) -> list[str]:
+    """The section of the ceiling study's headroom per plant and family."""
+    from hps_gym.optimal.study.half_truck_ceiling import EPISODES, family_table
+
+    names = "; ".join(f"{name} ({duration:g} s)" for name, _, duration in EPISODES)
+    added = "".join(f" and `{c}`" for c in study["added"])
+    return ["## The ceiling, per plant and family", "",
+            f"From the ceiling study `{study['source']}` (`{study['command']}`{added}; the "
+            "tables of docs/optimal/half_truck_ceiling.md). Its episodes are short and start "
+            f"from rest, one per family at each payload: {names}. On them the ceiling is the "
+            "best the two valves can do (IPOPT over the whole episode with the road known). "
+            "**Headroom closed** beyond the best fixed (front, rear) pair of each episode, "
+            "(R - R_fixed) / (R_ceiling - R_fixed): 0 is the best fixed pair, 1 the ceiling; "
+            "the mean over the family's episodes, their range and n episodes (`law`: the "
+            "plant's best law per strut, `law_wheelbase` its wheelbase-preview law):", "",
+            *family_table(study["rows"]), ""]
+
+
 def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[str, Any],
              mpc: tuple[Sequence[Row], Mapping[str, Any]] | None = None) -> str:
     """The report's Markdown from the parsed ``summary.csv`` and ``comparisons.csv``
@@ -326,6 +348,8 @@ def markdown(summary: Sequence[Row], comparisons: Sequence[Row], run: Mapping[st
         from hps_gym.analysis.half_truck.mpc import section
 
         out += section(*mpc)
+    if run.get("ceiling_study"):
+        out += _ceiling_section(run["ceiling_study"])
     stages = [s["command"] for s in mpc[1]["stages"]] if mpc else []
     out += ["## Regenerate", "", "```", run["command"], *stages, "```", ""]
     return "\n".join(out)

@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["AR_ROWS", "CONTROLLERS", "EPISODES", "LOADS", "add_agents", "add_road_models",
-           "closed", "columns", "render", "run_plant"]
+__all__ = ["AR_ROWS", "CONTROLLERS", "EPISODES", "FAMILIES", "LOADS", "add_agents",
+           "add_road_models", "closed", "columns", "family_table", "render", "run_plant"]
 
 EPISODES: tuple[tuple[str, dict[str, Any], float], ...] = (
     ("bump 8 m/s", {"type": "half_sine", "height": 0.1, "length": 1.0, "speed": 8.0,
@@ -38,6 +38,10 @@ EPISODES: tuple[tuple[str, dict[str, Any], float], ...] = (
     ("ISO C at 10 m/s", {"type": "iso8608", "class": "C", "speed": 10.0, "seed": 7}, 1.5),
 )
 """(name, road, duration [s]) of the study's episodes."""
+FAMILIES = {name: {"half_sine": "bump", "sine": "sine", "iso8608": "iso"}[road["type"]]
+            for name, road, _ in EPISODES}
+"""The benchmark family (``sine``, ``bump``, ``iso``) of each episode of
+:data:`EPISODES`, by its road's type."""
 LOADS = ("full", "empty")
 CONTROLLERS = ("passive", "best_fixed", "law", "law_wheelbase", "mpc_none", "mpc_wheelbase",
                "mpc_full", "ceiling")
@@ -200,6 +204,32 @@ def closed(row: Mapping[str, Any], key: str) -> float:
     return (row[key] - row["best_fixed"]) / span if span > 0 else float("nan")
 
 
+def family_table(rows: Sequence[Mapping[str, Any]]) -> list[str]:
+    """Markdown lines: per plant and family (:data:`FAMILIES`), the headroom each
+    controller closes (mean over the family's episodes, min to max, n episodes), a column
+    per family and one over every episode (``all``)."""
+    fams = [f for f in ("sine", "bump", "iso") if f in FAMILIES.values()]
+    lines = ["| plant | controller | " + " | ".join(fams) + " | all |",
+             "|---|---|" + "---|" * (len(fams) + 1)]
+    cols = columns(rows)
+    for plant in sorted({r["plant"] for r in rows}, key=["paper", "field"].index):
+        prow = [r for r in rows if r["plant"] == plant]
+        for key in (k for k in cols[2:-1] if all(k in r for r in prow)):
+            cells = [_closed_cell([r for r in prow if FAMILIES[r["episode"]] == f], key)
+                     for f in fams]
+            lines.append(f"| {plant} | {key} | " + " | ".join(cells) + " | "
+                         + _closed_cell(prow, key) + " |")
+    return lines
+
+
+def _closed_cell(rows: Sequence[Mapping[str, Any]], key: str) -> str:
+    v = np.array([closed(r, key) for r in rows])
+    v = v[np.isfinite(v)]
+    if not v.size:
+        return "n/a"
+    return f"{v.mean():+.2f} ({v.min():+.2f} to {v.max():+.2f}, n = {v.size})"
+
+
 def render(record: Mapping[str, Any]) -> str:
     """The study's Markdown (from its record alone)."""
     rows = record["rows"]
@@ -227,15 +257,9 @@ def render(record: Mapping[str, Any]) -> str:
                                         *(f"{r[k]:.2f}" if k in r else "n/a" for k in cols)])
                      + " |")
     lines += ["", "**Headroom closed** beyond the best fixed pair, (R - R_fixed) / "
-              "(R_ceiling - R_fixed), mean over the episodes with its range (n episodes):",
-              "", "| plant | controller | mean | min | max | n |", "|---|---|---|---|---|---|"]
-    for plant in sorted({r["plant"] for r in rows}, key=["paper", "field"].index):
-        prow = [r for r in rows if r["plant"] == plant]
-        for key in (k for k in cols[2:-1] if all(k in r for r in prow)):
-            v = np.array([closed(r, key) for r in prow])
-            v = v[np.isfinite(v)]
-            lines.append(f"| {plant} | {key} | {v.mean():+.2f} | {v.min():+.2f} | "
-                         f"{v.max():+.2f} | {v.size} |")
+              "(R_ceiling - R_fixed), per plant and family: the mean over the episodes (the "
+              "family's episode at each payload), its range and n episodes:", "",
+              *family_table(rows)]
     mpcs = [k for k in cols if k.startswith("mpc_")]
     lines += ["", "IPOPT per episode (status, iterations, solve time) and the MPC's median "
               "step time:", "", "| plant | episode | load | status | iterations | solve [s] | "
