@@ -9,6 +9,8 @@ Writes the record (JSON) and its table (the same name, ``.md``):
 ``--add-road-models`` runs only the MPC rows with the AR(2) road model on the episodes of
 the record at ``--out`` and adds them to it (minutes; the ceiling is not solved again).
 ``--add-agents NAME,...`` adds the half-truck agents' rows the same way (seconds).
+``--refresh-laws --gains RUN_JSON`` runs the law rows again with that run.json's tuning
+(seconds; e.g. after the half-truck evaluation's tuning moved).
 """
 
 import argparse
@@ -20,6 +22,7 @@ from hps_gym.analysis.processes import job_count
 from hps_gym.files import write_atomic
 from hps_gym.optimal.study.half_truck_ceiling import (
     add_agents,
+    add_laws,
     add_road_models,
     measure,
     render,
@@ -35,9 +38,19 @@ if __name__ == "__main__":
                     help="add the AR(2) road model's MPC rows to the record at --out")
     ap.add_argument("--add-agents", metavar="NAME,...",
                     help="add these half-truck agents' rows to the record at --out")
+    ap.add_argument("--refresh-laws", action="store_true",
+                    help="run the law rows of the record at --out again with the tuning of "
+                         "--gains")
     args = ap.parse_args()
     command = " ".join(["python scripts/half_truck_ceiling.py", *sys.argv[1:]])
-    if args.add_agents:
+    plants = [p.strip() for p in args.plants.split(",") if p.strip()]
+    if args.refresh_laws:
+        if args.gains is None:
+            ap.error("--refresh-laws needs --gains")
+        records = json.loads(args.gains.read_text())["tuning"]
+        record = add_laws(json.loads(args.out.read_text()),
+                          {p: records[p] for p in plants}, command)
+    elif args.add_agents:
         specs = [s.strip() for s in args.add_agents.split(",") if s.strip()]
         record = add_agents(json.loads(args.out.read_text()), specs, command)
     elif args.add_road_models:
@@ -45,7 +58,6 @@ if __name__ == "__main__":
     elif args.gains is None:
         ap.error("--gains is needed to run the study (or --add-road-models)")
     else:
-        plants = [p.strip() for p in args.plants.split(",") if p.strip()]
         records = json.loads(args.gains.read_text())["tuning"]
         record = measure(records, plants, job_count(len(plants), None), command)
     write_atomic(args.out, json.dumps(record, indent=1) + "\n")

@@ -306,6 +306,8 @@ def test_an_earlier_stage_whose_passive_rows_are_not_reproduced_is_refused():
         check_reproduced(old, [_row("passive", "bump", -101.0)])
     with pytest.raises(SystemExit, match="rerun now None"):
         check_reproduced(old, [_row("passive", "iso", -100.0)])
+    mid = {**_row("passive", "heldout", -50.0), "load": "0.5"}  # as the episode file has it
+    check_reproduced([mid], [{**mid, "load": 0.5}])
 
 
 def test_mpc_families_parse_and_a_bad_one_is_named():
@@ -377,6 +379,31 @@ def test_the_headroom_per_family_averages_each_family_s_episodes():
     law = next(x for x in lines if x.startswith("| paper | law |"))
     assert law == ("| paper | law | -0.50 (-0.50 to -0.50, n = 1) | +0.75 (+0.50 to +1.00, "
                    "n = 2) | n/a | +0.33 (-0.50 to +1.00, n = 3) |")
+
+
+def test_the_committed_study_s_law_rows_are_the_committed_tuning_s():
+    """--refresh-laws with the committed half-truck tuning reproduces the committed law
+    rows; a law row above the ceiling would become the ceiling."""
+    import json
+    from pathlib import Path
+
+    from hps_gym.optimal.study.half_truck_ceiling import add_laws
+
+    root = Path(__file__).resolve().parents[1]
+    record = json.loads((root / "docs" / "optimal" / "half_truck_ceiling.json").read_text())
+    tuning = json.loads((root / "docs" / "evaluation" / "half_truck" / "run.json")
+                        .read_text())["tuning"]
+    fresh = add_laws(record, tuning, "cmd")
+    for old, new in zip(record["rows"], fresh["rows"], strict=True):
+        assert new["best_law"] == old["best_law"] == tuning[old["plant"]]["best_law"]
+        for key in ("law", "law_wheelbase"):
+            assert new[key] == pytest.approx(old[key], rel=1e-9, abs=1e-9), (old, key)
+    low = {**record["rows"][0], "ceiling": -1e9}
+    out = add_laws({**record, "rows": [low], "added": []}, tuning, "cmd")
+    row = out["rows"][0]
+    assert row["ceiling"] == max(row["law"], row["law_wheelbase"])
+    assert row["ceiling_source"] in ("law", "law_wheelbase")
+    assert out["added"] == [{**out["added"][0], "command": "cmd", "kind": "laws"}]
 
 
 def test_agent_rows_are_added_on_their_plants_and_read_na_elsewhere():

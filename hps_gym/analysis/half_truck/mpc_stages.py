@@ -64,7 +64,8 @@ def law_rows(record: Mapping[str, Any], plant: str,
 
 
 def _key(r: Mapping[str, Any]) -> tuple:
-    return r["plant"], r["family"], r["road"], r["load"], r["seed"]
+    """An episode's identity; the payload as the episode file writes it (``"0.5"``)."""
+    return r["plant"], r["family"], r["road"], str(r["load"]), int(r["seed"])
 
 
 def check_reproduced(old: Sequence[Mapping[str, Any]], new: Sequence[Mapping[str, Any]],

@@ -14,8 +14,9 @@ the full-preview MPC's commands). The headroom a controller closes is
         --gains docs/evaluation/half_truck/run.json --out docs/optimal/half_truck_ceiling.json
 
 Rows added to a record later (the ceiling is not solved again): the MPC with an AR(2) road
-model (:func:`add_road_models`) and the half-truck agents (:func:`add_agents`, a row
-``agent:<name>`` on the episodes of the plants each agent is made for).
+model (:func:`add_road_models`), the half-truck agents (:func:`add_agents`, a row
+``agent:<name>`` on the episodes of the plants each agent is made for), and the law rows
+run again with a newer tuning record (:func:`add_laws`).
 """
 
 from __future__ import annotations
@@ -28,7 +29,8 @@ from typing import Any
 import numpy as np
 
 __all__ = ["AR_ROWS", "CONTROLLERS", "EPISODES", "FAMILIES", "LOADS", "add_agents",
-           "add_road_models", "closed", "columns", "family_table", "render", "run_plant"]
+           "add_laws", "add_road_models", "closed", "columns", "family_table", "render",
+           "run_plant"]
 
 EPISODES: tuple[tuple[str, dict[str, Any], float], ...] = (
     ("bump 8 m/s", {"type": "half_sine", "height": 0.1, "length": 1.0, "speed": 8.0,
@@ -161,6 +163,38 @@ def _add(record: Mapping[str, Any], fill: Any, entry: dict[str, Any]) -> dict[st
     return {**record, "rows": rows, "added": [*record.get("added", []), entry]}
 
 
+def add_laws(record: Mapping[str, Any], records: Mapping[str, Mapping[str, Any]],
+             command: str) -> dict[str, Any]:
+    """``record`` with its ``law`` and ``law_wheelbase`` rows run again with the tuning
+    ``records`` (plant -> the half-truck evaluation's tuning record), on every episode of
+    the plants ``records`` has; the ceiling is not solved again, and stays the best of
+    what IPOPT found and every row (a law row above it would become it). ``command`` is
+    kept in the ``added`` list with its wall time and load."""
+    from hps_gym.analysis.half_truck.policies import PREVIEW, predictor
+    from hps_gym.optimal import half_truck_ceiling as hc
+
+    def fill(out: dict[str, Any], road: Mapping[str, Any]) -> None:
+        rec = records.get(out["plant"])
+        if rec is None:
+            return
+        best, pv = rec["best_law"], rec["preview"]
+        gains = rec["laws"][best]["gains"]
+        kw = _env_kwargs(out["plant"], out["load"], out["duration"])
+        makers = {
+            "law": lambda e: predictor(best, e.unwrapped.config, gains),
+            "law_wheelbase": lambda e: predictor(PREVIEW, e.unwrapped.config, pv["gains"],
+                                                 base=(best, gains)),
+        }
+        out["best_law"] = best
+        for key, make in makers.items():
+            out[key] = hc.closed_loop(kw, road, 0, make)[1]
+            if out[key] > out["ceiling"]:
+                out["ceiling"], out["ceiling_source"] = out[key], key
+
+    return _add(record, fill, {"command": command, "rows": ["law", "law_wheelbase"],
+                               "kind": "laws", "plants": sorted(records)})
+
+
 def add_agents(record: Mapping[str, Any], specs: Sequence[str], command: str,
                loaders: Sequence[Any] | None = None) -> dict[str, Any]:
     """``record`` with a row ``agent:<name>`` per half-truck agent on each episode of the
@@ -277,6 +311,14 @@ def _added(record: Mapping[str, Any]) -> list[str]:
     """The paragraph on the rows added to the record after its run."""
     out = []
     for a in record.get("added", []):
+        if a.get("kind") == "laws":
+            out += [f"Rows `law`, `law_wheelbase` of the {' and '.join(a['plants'])} plant "
+                    f"were run again by `{a['command']}` ({a['wall_time_s']:.0f} s wall time, "
+                    f"load average {a['load_average_start']} at its start) with the tuning "
+                    "records of the half-truck evaluation's run.json (its best law and "
+                    "wheelbase-preview gains, `best_law` of each row); the ceiling was not "
+                    "solved again.", ""]
+            continue
         if a.get("kind") == "agents":
             out += [f"Rows {', '.join(f'`{k}`' for k in a['rows'])} (half-truck agents, each "
                     "on the episodes of the plants it is made for, n/a elsewhere, bound to "
