@@ -76,12 +76,9 @@ def run_plant(plant: str, record: Mapping[str, Any], episodes: Sequence[tuple] =
         fixed pair, the ceiling's source, IPOPT's status, iterations and solve time, and
         the MPC's median step time.
     """
-    from hps_gym.analysis.half_truck.policies import PREVIEW, predictor
     from hps_gym.optimal import half_truck_ceiling as hc
 
     best = record["best_law"]
-    gains = record["laws"][best]["gains"]
-    pv = record["preview"]
     rows = []
     for name, road, duration in episodes:
         for load in loads:
@@ -94,12 +91,7 @@ def run_plant(plant: str, record: Mapping[str, Any], episodes: Sequence[tuple] =
             out["passive"] = hc.replay(kw, road, 0, np.zeros((n, 2)))[0]
             out["best_fixed"] = r_fixed
             starts = {"passive": np.zeros((n, 2)), "best_fixed": np.tile(pair, (n, 1))}
-            makers = {
-                "law": lambda e: predictor(best, e.unwrapped.config, gains),
-                "law_wheelbase": lambda e: predictor(PREVIEW, e.unwrapped.config, pv["gains"],
-                                                     base=(best, gains)),
-            }
-            for key, make in makers.items():
+            for key, make in _law_makers(record).items():
                 acts, out[key] = hc.closed_loop(kw, road, 0, make)
                 starts[key] = acts
             for preview in ("none", "wheelbase", "full"):
@@ -113,6 +105,18 @@ def run_plant(plant: str, record: Mapping[str, Any], episodes: Sequence[tuple] =
                             "model_objective": s.model_objective}
             rows.append(out)
     return rows
+
+
+def _law_makers(record: Mapping[str, Any]) -> dict[str, Any]:
+    """``make(env)`` of the rows ``law`` (the plant's best law per strut) and
+    ``law_wheelbase`` (its wheelbase-preview law), gains of the tuning ``record``."""
+    from hps_gym.analysis.half_truck.policies import PREVIEW, predictor
+
+    best, pv = record["best_law"], record["preview"]
+    gains = record["laws"][best]["gains"]
+    return {"law": lambda e: predictor(best, e.unwrapped.config, gains),
+            "law_wheelbase": lambda e: predictor(PREVIEW, e.unwrapped.config, pv["gains"],
+                                                 base=(best, gains))}
 
 
 def _mpc_row(out: dict[str, Any], key: str, kw: Mapping[str, Any], road: Mapping[str, Any],
@@ -170,23 +174,15 @@ def add_laws(record: Mapping[str, Any], records: Mapping[str, Mapping[str, Any]]
     the plants ``records`` has; the ceiling is not solved again, and stays the best of
     what IPOPT found and every row (a law row above it would become it). ``command`` is
     kept in the ``added`` list with its wall time and load."""
-    from hps_gym.analysis.half_truck.policies import PREVIEW, predictor
     from hps_gym.optimal import half_truck_ceiling as hc
 
     def fill(out: dict[str, Any], road: Mapping[str, Any]) -> None:
         rec = records.get(out["plant"])
         if rec is None:
             return
-        best, pv = rec["best_law"], rec["preview"]
-        gains = rec["laws"][best]["gains"]
         kw = _env_kwargs(out["plant"], out["load"], out["duration"])
-        makers = {
-            "law": lambda e: predictor(best, e.unwrapped.config, gains),
-            "law_wheelbase": lambda e: predictor(PREVIEW, e.unwrapped.config, pv["gains"],
-                                                 base=(best, gains)),
-        }
-        out["best_law"] = best
-        for key, make in makers.items():
+        out["best_law"] = rec["best_law"]
+        for key, make in _law_makers(rec).items():
             out[key] = hc.closed_loop(kw, road, 0, make)[1]
             if out[key] > out["ceiling"]:
                 out["ceiling"], out["ceiling_source"] = out[key], key
