@@ -114,11 +114,12 @@ def test_the_pages_account_of_the_paper_picks_sine_is_the_data() -> None:
 
     from hps_gym.analysis.half_truck import scenarios
 
-    def amplitudes(scen):
-        return {s.road["amplitude"] for s in scen if s.road["type"] == "sine"}
+    def sines(scen):
+        return ({s.road["frequency"] for s in scen if s.road["type"] == "sine"},
+                {s.road["amplitude"] for s in scen if s.road["type"] == "sine"})
 
-    assert amplitudes(scenarios.validation()) == {0.035}
-    assert amplitudes(scenarios.evaluation()) == {0.05}
+    assert sines(scenarios.validation()) == ({1.6, 3.4}, {0.035})
+    assert sines(scenarios.evaluation()) == ({1.0, 2.0, 3.0, 4.0}, {0.05})
     with open(EVALUATION / "summary.csv", newline="") as fh:
         rows = {(r["plant"], r["family"], r["controller"]): r for r in csv.DictReader(fh)}
     name = htr.GROUPS["paper"][1]
@@ -128,4 +129,5 @@ def test_the_pages_account_of_the_paper_picks_sine_is_the_data() -> None:
     assert float(base["stops_s"]) == 0.0
     assert f"({float(agent['stops_s']):.2f} s in the stops per sine episode, its base none" \
         in page
-    assert "validation sines have an amplitude of 0.035 m" in page
+    assert ("validation sines are 1.6 and 3.4 Hz at 0.035 m, the evaluation's 1, 2, 3 and 4 "
+            "Hz at 0.05 m") in page
