@@ -217,7 +217,8 @@ def test_environment_doc_quotes_the_committed_findings():
     evaluation = next(s for s in meta["stages"] if s["families"] == ["sine", "bump", "iso"])
     assert f"{evaluation['wall_time'] / 60:.0f} min on 2 cores for the five MPC rows" in doc
     heldout = next(s for s in meta["stages"] if s["families"] == ["heldout"])
-    assert f"12 episodes per plant, {heldout['wall_time'] / 60:.0f} min" in doc
+    assert (f"12 episodes per plant, {heldout['wall_time'] / 60:.0f} min (load average "
+            f"{heldout['load_average_start']} at its start)") in doc
     for plant in ("paper", "field"):
         assert mpc.headline(rows, plant) in doc, plant
         for metric in ("objective", "rear_objective"):  # "more than twice as large"
