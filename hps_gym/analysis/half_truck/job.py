@@ -300,7 +300,9 @@ def check_ceiling(study: dict[str, Any], records: dict[str, Any]) -> None:
         if r["best_law"] != want:
             raise SystemExit(f"{PROG}: the ceiling study {study['source']} ran the "
                              f"{r['plant']} plant's {r['best_law']}, this job's best law is "
-                             f"{want}: run the study with this job's tuning (--gains)")
+                             f"{want}: run its law rows again with this job's tuning "
+                             "(python scripts/half_truck_ceiling.py --refresh-laws --gains "
+                             "RUN_JSON --out STUDY_JSON)")
 
 
 def _main_mpc(args: argparse.Namespace, plants: Sequence[str], jobs: int, command: str

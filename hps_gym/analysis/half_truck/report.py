@@ -247,11 +247,13 @@ def _ceiling_section(study: Mapping[str, Any]) -> list[str]:
 
     names = "; ".join(f"{name} ({duration:g} s)" for name, _, duration in EPISODES)
     added = "".join(f" and `{c}`" for c in study["added"])
+    tables = Path(study["source"]).with_suffix(".md")
     return ["## The ceiling, per plant and family", "",
-            f"From the ceiling study `{study['source']}` (`{study['command']}`{added}; the "
-            "tables of docs/optimal/half_truck_ceiling.md). Its episodes are short and start "
-            f"from rest, one per family at each payload: {names}. On them the ceiling is the "
-            "best the two valves can do (IPOPT over the whole episode with the road known). "
+            f"From the ceiling study `{study['source']}` (`{study['command']}`{added}; its "
+            f"tables: {tables}). Its episodes are short and start from rest, one per family "
+            f"at each payload: {names}. On them the ceiling is the best two-valve schedule "
+            "IPOPT finds over the whole episode with the road known (a local optimum, and at "
+            "least every controller's return). "
             "**Headroom closed** beyond the best fixed (front, rear) pair of each episode, "
             "(R - R_fixed) / (R_ceiling - R_fixed): 0 is the best fixed pair, 1 the ceiling; "
             "the mean over the family's episodes, their range and n episodes (`law`: the "
