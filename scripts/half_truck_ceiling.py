@@ -10,7 +10,9 @@ Writes the record (JSON) and its table (the same name, ``.md``):
 the record at ``--out`` and adds them to it (minutes; the ceiling is not solved again).
 ``--add-agents NAME,...`` adds the half-truck agents' rows the same way (seconds).
 ``--refresh-laws --gains RUN_JSON`` runs the law rows again with that run.json's tuning
-(seconds; e.g. after the half-truck evaluation's tuning moved).
+(seconds; e.g. after the half-truck evaluation's tuning moved). ``--add-heldout --gains
+RUN_JSON`` adds the held-out episodes (every row, the ceiling solved on each; tens of
+minutes).
 """
 
 import argparse
@@ -22,6 +24,7 @@ from hps_gym.analysis.processes import job_count
 from hps_gym.files import write_atomic
 from hps_gym.optimal.study.half_truck_ceiling import (
     add_agents,
+    add_heldout,
     add_laws,
     add_road_models,
     measure,
@@ -41,15 +44,19 @@ if __name__ == "__main__":
     ap.add_argument("--refresh-laws", action="store_true",
                     help="run the law rows of the record at --out again with the tuning of "
                          "--gains")
+    ap.add_argument("--add-heldout", action="store_true",
+                    help="add the held-out episodes to the record at --out (needs --gains)")
     args = ap.parse_args()
     command = " ".join(["python scripts/half_truck_ceiling.py", *sys.argv[1:]])
     plants = [p.strip() for p in args.plants.split(",") if p.strip()]
-    if args.refresh_laws:
+    if args.refresh_laws or args.add_heldout:
         if args.gains is None:
-            ap.error("--refresh-laws needs --gains")
+            ap.error("--refresh-laws and --add-heldout need --gains")
         records = json.loads(args.gains.read_text())["tuning"]
-        record = add_laws(json.loads(args.out.read_text()),
-                          {p: records[p] for p in plants}, command)
+        given = {p: records[p] for p in plants}
+        old = json.loads(args.out.read_text())
+        record = add_laws(old, given, command) if args.refresh_laws else \
+            add_heldout(old, given, command, job_count(len(plants), None))
     elif args.add_agents:
         specs = [s.strip() for s in args.add_agents.split(",") if s.strip()]
         record = add_agents(json.loads(args.out.read_text()), specs, command)

@@ -362,9 +362,14 @@ def test_the_committed_ceiling_study_is_its_record_rendered():
 
 
 def test_the_headroom_per_family_averages_each_family_s_episodes():
-    from hps_gym.optimal.study.half_truck_ceiling import EPISODES, FAMILIES, family_table
+    from hps_gym.optimal.study.half_truck_ceiling import (
+        EPISODES,
+        FAMILIES,
+        HELDOUT_EPISODES,
+        family_table,
+    )
 
-    assert sorted(FAMILIES.values()) == ["bump", "iso", "sine"]
+    assert sorted(set(FAMILIES.values())) == ["bump", "heldout", "iso", "sine"]
     bump = next(name for name, _, _ in EPISODES if FAMILIES[name] == "bump")
     sine = next(name for name, _, _ in EPISODES if FAMILIES[name] == "sine")
 
@@ -373,12 +378,14 @@ def test_the_headroom_per_family_averages_each_family_s_episodes():
                 "best_fixed": -50.0, "law": law, "law_wheelbase": -50.0, "mpc_none": -50.0,
                 "mpc_wheelbase": -50.0, "mpc_full": -50.0, "ceiling": -10.0}
 
-    rows = [row(bump, -30.0), row(bump, -10.0), row(sine, -70.0)]  # closes 0.5, 1, -0.5
+    held = next(name for name, _, _ in HELDOUT_EPISODES)
+    # closes 0.5, 1, -0.5 and, held out, 0 (not in `all`: the evaluation families)
+    rows = [row(bump, -30.0), row(bump, -10.0), row(sine, -70.0), row(held, -50.0)]
     lines = family_table(rows)
-    assert lines[0] == "| plant | controller | sine | bump | iso | all |"
+    assert lines[0] == "| plant | controller | sine | bump | heldout | all |"
     law = next(x for x in lines if x.startswith("| paper | law |"))
     assert law == ("| paper | law | -0.50 (-0.50 to -0.50, n = 1) | +0.75 (+0.50 to +1.00, "
-                   "n = 2) | n/a | +0.33 (-0.50 to +1.00, n = 3) |")
+                   "n = 2) | +0.00 (+0.00 to +0.00, n = 1) | +0.33 (-0.50 to +1.00, n = 3) |")
 
 
 def test_the_committed_study_s_law_rows_are_the_committed_tuning_s():

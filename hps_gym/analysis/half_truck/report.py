@@ -243,17 +243,22 @@ def headline(comparisons: Sequence[Row], run: Mapping[str, Any], plant: str) -> 
 
 def _ceiling_section(study: Mapping[str, Any]) -> list[str]:
     """The section of the ceiling study's headroom per plant and family."""
-    from hps_gym.optimal.study.half_truck_ceiling import EPISODES, family_table
+    from hps_gym.optimal.study.half_truck_ceiling import EPISODES, HELDOUT_EPISODES, family_table
+    from hps_gym.optimal.study.half_truck_ceiling import FAMILIES as FAMILIES_OF
 
-    names = "; ".join(f"{name} ({duration:g} s)" for name, _, duration in EPISODES)
+    have = {r["episode"] for r in study["rows"]}
+    names = "; ".join(f"{name} ({duration:g} s)" for name, _, duration in
+                      (*EPISODES, *HELDOUT_EPISODES) if name in have)
     added = "".join(f" and `{c}`" for c in study["added"])
     tables = Path(study["source"]).with_suffix(".md")
+    held = ", the held-out family's at its mid payload" if any(
+        FAMILIES_OF[name] == "heldout" for name in have) else ""
     return ["## The ceiling, per plant and family", "",
             f"From the ceiling study `{study['source']}` (`{study['command']}`{added}; its "
-            f"tables: {tables}). Its episodes are short and start from rest, one per family "
-            f"at each payload: {names}. On them the ceiling is the best two-valve schedule "
-            "IPOPT finds over the whole episode with the road known (a local optimum, and at "
-            "least every controller's return). "
+            f"tables: {tables}). Its episodes are short and start from rest: {names}; the "
+            f"evaluation families' at the full and the empty truck{held}. On them the "
+            "ceiling is the best two-valve schedule IPOPT finds over the whole episode "
+            "with the road known (a local optimum, and at least every controller's return). "
             "**Headroom closed** beyond the best fixed (front, rear) pair of each episode, "
             "(R - R_fixed) / (R_ceiling - R_fixed): 0 is the best fixed pair, 1 the ceiling; "
             "the mean over the family's episodes, their range and n episodes (`law`: the "

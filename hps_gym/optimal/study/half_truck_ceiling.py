@@ -28,7 +28,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["AR_ROWS", "CONTROLLERS", "EPISODES", "FAMILIES", "LOADS", "add_agents",
+__all__ = ["AR_ROWS", "CONTROLLERS", "EPISODES", "EVALUATION_FAMILIES", "FAMILIES",
+           "HELDOUT_EPISODES", "HELDOUT_LOADS", "LOADS", "add_agents", "add_heldout",
            "add_laws", "add_road_models", "closed", "columns", "family_table", "render",
            "run_plant"]
 
@@ -40,10 +41,26 @@ EPISODES: tuple[tuple[str, dict[str, Any], float], ...] = (
     ("ISO C at 10 m/s", {"type": "iso8608", "class": "C", "speed": 10.0, "seed": 7}, 1.5),
 )
 """(name, road, duration [s]) of the study's episodes."""
-FAMILIES = {name: {"half_sine": "bump", "sine": "sine", "iso8608": "iso"}[road["type"]]
-            for name, road, _ in EPISODES}
-"""The benchmark family (``sine``, ``bump``, ``iso``) of each episode of
-:data:`EPISODES`, by its road's type."""
+HELDOUT_EPISODES: tuple[tuple[str, dict[str, Any], float], ...] = (
+    ("held-out bump 10 cm x 1.2 m at 14 m/s", {"type": "half_sine", "height": 0.1,
+                                               "length": 1.2, "speed": 14.0,
+                                               "start_time": 0.1}, 1.2),
+    ("held-out ISO B at 16 m/s", {"type": "iso8608", "class": "B", "speed": 16.0,
+                                  "seed": 7}, 1.5),
+    ("held-out ISO F at 4 m/s", {"type": "iso8608", "class": "F", "speed": 4.0,
+                                 "seed": 7}, 1.5),
+)
+"""(name, road, duration [s]) of the study's held-out episodes (:func:`add_heldout`): the
+roads and speeds of the benchmark's held-out family, short and from rest."""
+HELDOUT_LOADS: tuple[Any, ...] = (0.5,)
+"""Payloads of the held-out episodes: the held-out family's mid payload."""
+FAMILIES = {**{name: {"half_sine": "bump", "sine": "sine", "iso8608": "iso"}[road["type"]]
+               for name, road, _ in EPISODES},
+            **{name: "heldout" for name, _, _ in HELDOUT_EPISODES}}
+"""The benchmark family (``sine``, ``bump``, ``iso``, ``heldout``) of each episode of
+:data:`EPISODES` (by its road's type) and :data:`HELDOUT_EPISODES`."""
+EVALUATION_FAMILIES = ("sine", "bump", "iso")
+"""The families the ``all`` column averages (the benchmark's evaluation families)."""
 LOADS = ("full", "empty")
 CONTROLLERS = ("passive", "best_fixed", "law", "law_wheelbase", "mpc_none", "mpc_wheelbase",
                "mpc_full", "ceiling")
@@ -55,7 +72,7 @@ AR_ROWS = {"mpc_none_ar2": "none", "mpc_wheelbase_ar2": "wheelbase"}
 :func:`add_road_models`: row key to preview."""
 
 
-def _env_kwargs(plant: str, load: str, duration: float) -> dict[str, Any]:
+def _env_kwargs(plant: str, load: Any, duration: float) -> dict[str, Any]:
     return {"plant": plant, "load": load, "duration": duration,
             "wheelbase_preview": WHEELBASE_PREVIEW}
 
@@ -137,24 +154,26 @@ def _mpc_row(out: dict[str, Any], key: str, kw: Mapping[str, Any], road: Mapping
     return acts
 
 
+def _road_model_fill(out: dict[str, Any], road: Mapping[str, Any]) -> None:
+    """Run the :data:`AR_ROWS` on one row's episode, into the row."""
+    from hps_gym.optimal.road_prediction import AR_ROAD
+
+    kw = _env_kwargs(out["plant"], out["load"], out["duration"])
+    for key, preview in AR_ROWS.items():
+        _mpc_row(out, key, kw, road, preview, AR_ROAD)
+
+
 def add_road_models(record: Mapping[str, Any], command: str) -> dict[str, Any]:
     """``record`` with the :data:`AR_ROWS` run on each of its episodes (the ceiling, which
     IPOPT found from ``mpc_full``, is not solved again); ``command`` is kept in its
     ``added`` list with its wall time and load."""
-    from hps_gym.optimal.road_prediction import AR_ROAD
-
-    def fill(out: dict[str, Any], road: Mapping[str, Any]) -> None:
-        kw = _env_kwargs(out["plant"], out["load"], out["duration"])
-        for key, preview in AR_ROWS.items():
-            _mpc_row(out, key, kw, road, preview, AR_ROAD)
-
-    return _add(record, fill, {"command": command, "rows": list(AR_ROWS)})
+    return _add(record, _road_model_fill, {"command": command, "rows": list(AR_ROWS)})
 
 
 def _add(record: Mapping[str, Any], fill: Any, entry: dict[str, Any]) -> dict[str, Any]:
     """``record`` with ``fill(row, road)`` run on a copy of each row; ``entry`` joins its
     ``added`` list with the wall time and the load average at the start."""
-    episodes = {name: road for name, road, _ in EPISODES}
+    episodes = {name: road for name, road, _ in (*EPISODES, *HELDOUT_EPISODES)}
     load = round(os.getloadavg()[0], 2)
     t0 = time.perf_counter()
     rows = []
@@ -191,13 +210,10 @@ def add_laws(record: Mapping[str, Any], records: Mapping[str, Mapping[str, Any]]
                                "kind": "laws", "plants": sorted(records)})
 
 
-def add_agents(record: Mapping[str, Any], specs: Sequence[str], command: str,
-               loaders: Sequence[Any] | None = None) -> dict[str, Any]:
-    """``record`` with a row ``agent:<name>`` per half-truck agent on each episode of the
-    plants it is made for (its ``plants``; every plant without one), the agent bound to the
-    episode's truck and observing what it was trained to
-    (:func:`hps_gym.analysis.half_truck.policies.agent_policy`); the ceiling is not solved
-    again. ``command`` is kept in the ``added`` list with its wall time and load."""
+def _agents_fill(specs: Sequence[str], loaders: Sequence[Any] | None = None
+                 ) -> tuple[list[str], Any]:
+    """The row keys and ``fill(row, road)``: a row ``agent:<name>`` per agent of ``specs``
+    on the row's episode, where the agent is made for the row's plant."""
     from hps_gym.analysis.half_truck import policies
     from hps_gym.optimal import half_truck_ceiling as hc
 
@@ -211,8 +227,64 @@ def add_agents(record: Mapping[str, Any], specs: Sequence[str], command: str,
             out[pol.key] = hc.closed_loop(kw, road, 0,
                                           lambda e, pol=pol: pol.make(e.unwrapped.config))[1]
 
-    return _add(record, fill, {"command": command, "rows": [p.key for p in pols],
-                               "kind": "agents"})
+    return [p.key for p in pols], fill
+
+
+def add_agents(record: Mapping[str, Any], specs: Sequence[str], command: str,
+               loaders: Sequence[Any] | None = None) -> dict[str, Any]:
+    """``record`` with a row ``agent:<name>`` per half-truck agent on each episode of the
+    plants it is made for (its ``plants``; every plant without one), the agent bound to the
+    episode's truck and observing what it was trained to
+    (:func:`hps_gym.analysis.half_truck.policies.agent_policy`); the ceiling is not solved
+    again. ``command`` is kept in the ``added`` list with its wall time and load."""
+    keys, fill = _agents_fill(specs, loaders)
+    return _add(record, fill, {"command": command, "rows": keys, "kind": "agents"})
+
+
+def _added_fills(record: Mapping[str, Any]) -> list[Any]:
+    """The fills of the rows added to ``record`` after its run (road models, agents), to
+    run on new episodes so that they have every row the others have."""
+    fills: list[Any] = []
+    for a in record.get("added", []):
+        if a.get("kind") is None:
+            fills.append(_road_model_fill)
+        elif a.get("kind") == "agents":
+            fills.append(_agents_fill([k.split(":", 1)[1] for k in a["rows"]])[1])
+    return fills
+
+
+def _heldout_plant(args: tuple[str, Mapping[str, Any], Sequence[Any]]) -> list[dict[str, Any]]:
+    """One plant's held-out rows: :func:`run_plant` and then ``fills`` on each."""
+    from threadpoolctl import threadpool_limits
+
+    plant, rec, fills = args
+    episodes = {name: road for name, road, _ in HELDOUT_EPISODES}
+    with threadpool_limits(limits=1):
+        rows = run_plant(plant, rec, HELDOUT_EPISODES, HELDOUT_LOADS)
+        for row in rows:
+            for fill in fills:
+                fill(row, episodes[row["episode"]])
+    return rows
+
+
+def add_heldout(record: Mapping[str, Any], records: Mapping[str, Mapping[str, Any]],
+                command: str, jobs: int = 1) -> dict[str, Any]:
+    """``record`` with the rows of :data:`HELDOUT_EPISODES` at :data:`HELDOUT_LOADS` for
+    each plant of ``records`` (its tuning record): every controller, the ceiling solved
+    on each, and the rows added to ``record`` since its run (in ``jobs`` processes)."""
+    from hps_gym.analysis.processes import map_plants
+
+    fills = _added_fills(record)
+    load = round(os.getloadavg()[0], 2)
+    t0 = time.perf_counter()
+    work = [(p, records[p], fills) for p in records]
+    new = [r for res in map_plants(_heldout_plant, work, jobs) for r in res]
+    entry = {"command": command, "kind": "episodes",
+             "rows": [name for name, _, _ in HELDOUT_EPISODES],
+             "loads": list(HELDOUT_LOADS), "wall_time_s": round(time.perf_counter() - t0, 1),
+             "load_average_start": load}
+    return {**record, "rows": [*record["rows"], *new],
+            "added": [*record.get("added", []), entry]}
 
 
 def columns(rows: Sequence[Mapping[str, Any]]) -> tuple[str, ...]:
@@ -237,18 +309,20 @@ def closed(row: Mapping[str, Any], key: str) -> float:
 def family_table(rows: Sequence[Mapping[str, Any]]) -> list[str]:
     """Markdown lines: per plant and family (:data:`FAMILIES`), the headroom each
     controller closes (mean over the family's episodes, min to max, n episodes), a column
-    per family and one over every episode (``all``)."""
-    fams = [f for f in ("sine", "bump", "iso") if f in FAMILIES.values()]
+    per family and one over the episodes of :data:`EVALUATION_FAMILIES` (``all``)."""
+    present = {FAMILIES[r["episode"]] for r in rows}
+    fams = [f for f in (*EVALUATION_FAMILIES, "heldout") if f in present]
     lines = ["| plant | controller | " + " | ".join(fams) + " | all |",
              "|---|---|" + "---|" * (len(fams) + 1)]
     cols = columns(rows)
     for plant in sorted({r["plant"] for r in rows}, key=["paper", "field"].index):
         prow = [r for r in rows if r["plant"] == plant]
+        evals = [r for r in prow if FAMILIES[r["episode"]] in EVALUATION_FAMILIES]
         for key in (k for k in cols[2:-1] if all(k in r for r in prow)):
             cells = [_closed_cell([r for r in prow if FAMILIES[r["episode"]] == f], key)
                      for f in fams]
             lines.append(f"| {plant} | {key} | " + " | ".join(cells) + " | "
-                         + _closed_cell(prow, key) + " |")
+                         + _closed_cell(evals, key) + " |")
     return lines
 
 
@@ -283,12 +357,13 @@ def render(record: Mapping[str, Any]) -> str:
         "|" + "---|" * len(head),
     ]
     for r in rows:
-        lines.append("| " + " | ".join([r["plant"], r["episode"], r["load"],
+        lines.append("| " + " | ".join([r["plant"], r["episode"], str(r["load"]),
                                         *(f"{r[k]:.2f}" if k in r else "n/a" for k in cols)])
                      + " |")
     lines += ["", "**Headroom closed** beyond the best fixed pair, (R - R_fixed) / "
-              "(R_ceiling - R_fixed), per plant and family: the mean over the episodes (the "
-              "family's episode at each payload), its range and n episodes:", "",
+              "(R_ceiling - R_fixed), per plant and family: the mean over the family's "
+              "episodes (its roads at each payload), its range and n episodes; `all` is "
+              "the evaluation families' episodes:", "",
               *family_table(rows)]
     mpcs = [k for k in cols if k.startswith("mpc_")]
     lines += ["", "IPOPT per episode (status, iterations, solve time) and the MPC's median "
@@ -307,6 +382,13 @@ def _added(record: Mapping[str, Any]) -> list[str]:
     """The paragraph on the rows added to the record after its run."""
     out = []
     for a in record.get("added", []):
+        if a.get("kind") == "episodes":
+            out += [f"Rows of the held-out episodes ({', '.join(a['rows'])}; payload "
+                    f"{', '.join(map(str, a['loads']))}) were added by `{a['command']}` "
+                    f"({a['wall_time_s']:.0f} s wall time, load average "
+                    f"{a['load_average_start']} at its start): every controller the record "
+                    "had then, the ceiling solved on each.", ""]
+            continue
         if a.get("kind") == "laws":
             out += [f"Rows `law`, `law_wheelbase` of the {' and '.join(a['plants'])} plant "
                     f"were run again by `{a['command']}` ({a['wall_time_s']:.0f} s wall time, "
