@@ -241,23 +241,27 @@ def add_agents(record: Mapping[str, Any], specs: Sequence[str], command: str,
     return _add(record, fill, {"command": command, "rows": keys, "kind": "agents"})
 
 
-def _added_fills(record: Mapping[str, Any]) -> list[Any]:
-    """The fills of the rows added to ``record`` after its run (road models, agents), to
-    run on new episodes so that they have every row the others have."""
-    fills: list[Any] = []
+def _added_kinds(record: Mapping[str, Any]) -> list[tuple[str, list[str]]]:
+    """What was added to ``record`` after its run (road models; agents, with their specs),
+    to run on new episodes so that they have every row the others have."""
+    out: list[tuple[str, list[str]]] = []
     for a in record.get("added", []):
         if a.get("kind") is None:
-            fills.append(_road_model_fill)
+            out.append(("road_models", []))
         elif a.get("kind") == "agents":
-            fills.append(_agents_fill([k.split(":", 1)[1] for k in a["rows"]])[1])
-    return fills
+            out.append(("agents", [k.split(":", 1)[1] for k in a["rows"]]))
+    return out
 
 
-def _heldout_plant(args: tuple[str, Mapping[str, Any], Sequence[Any]]) -> list[dict[str, Any]]:
-    """One plant's held-out rows: :func:`run_plant` and then ``fills`` on each."""
+def _heldout_plant(args: tuple[str, Mapping[str, Any], Sequence[tuple[str, list[str]]]]
+                   ) -> list[dict[str, Any]]:
+    """One plant's held-out rows: :func:`run_plant`, then the rows of ``kinds``
+    (:func:`_added_kinds`) on each."""
     from threadpoolctl import threadpool_limits
 
-    plant, rec, fills = args
+    plant, rec, kinds = args
+    fills = [_road_model_fill if kind == "road_models" else _agents_fill(specs)[1]
+             for kind, specs in kinds]
     episodes = {name: road for name, road, _ in HELDOUT_EPISODES}
     with threadpool_limits(limits=1):
         rows = run_plant(plant, rec, HELDOUT_EPISODES, HELDOUT_LOADS)
@@ -274,10 +278,10 @@ def add_heldout(record: Mapping[str, Any], records: Mapping[str, Mapping[str, An
     on each, and the rows added to ``record`` since its run (in ``jobs`` processes)."""
     from hps_gym.analysis.processes import map_plants
 
-    fills = _added_fills(record)
+    kinds = _added_kinds(record)
     load = round(os.getloadavg()[0], 2)
     t0 = time.perf_counter()
-    work = [(p, records[p], fills) for p in records]
+    work = [(p, records[p], kinds) for p in records]
     new = [r for res in map_plants(_heldout_plant, work, jobs) for r in res]
     entry = {"command": command, "kind": "episodes",
              "rows": [name for name, _, _ in HELDOUT_EPISODES],
