@@ -413,6 +413,25 @@ def test_the_committed_study_s_law_rows_are_the_committed_tuning_s():
     assert out["added"] == [{**out["added"][0], "command": "cmd", "kind": "laws"}]
 
 
+def test_the_committed_study_has_the_held_out_episodes_with_every_row():
+    """Each plant has every held-out episode at the mid payload, with every controller the
+    evaluation families' rows of that plant have (the study's held-out family)."""
+    import json
+    from pathlib import Path
+
+    from hps_gym.optimal.study.half_truck_ceiling import FAMILIES, HELDOUT_EPISODES, HELDOUT_LOADS
+
+    root = Path(__file__).resolve().parents[1]
+    rows = json.loads((root / "docs" / "optimal" / "half_truck_ceiling.json").read_text())["rows"]
+    for plant in ("paper", "field"):
+        held = [r for r in rows if r["plant"] == plant and FAMILIES[r["episode"]] == "heldout"]
+        assert {(r["episode"], r["load"]) for r in held} == {
+            (name, load) for name, _, _ in HELDOUT_EPISODES for load in HELDOUT_LOADS}
+        keys = set.intersection(*(set(r) for r in rows
+                                  if r["plant"] == plant and r not in held))
+        assert all(keys <= set(r) for r in held), plant
+
+
 def test_agent_rows_are_added_on_their_plants_and_read_na_elsewhere():
     import json
     from pathlib import Path
