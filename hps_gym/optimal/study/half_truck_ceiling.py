@@ -245,12 +245,14 @@ def _added_kinds(record: Mapping[str, Any]) -> list[tuple[str, list[str]]]:
     """What was added to ``record`` after its run (road models; agents, with their specs),
     to run on new episodes so that they have every row the others have."""
     out: list[tuple[str, list[str]]] = []
+    agents: list[str] = []
     for a in record.get("added", []):
         if a.get("kind") is None:
             out.append(("road_models", []))
         elif a.get("kind") == "agents":
-            out.append(("agents", [k.split(":", 1)[1] for k in a["rows"]]))
-    return out
+            agents += [k.split(":", 1)[1] for k in a["rows"]
+                       if k.split(":", 1)[1] not in agents]
+    return out + ([("agents", agents)] if agents else [])
 
 
 def _heldout_plant(args: tuple[str, Mapping[str, Any], Sequence[tuple[str, list[str]]]]
