@@ -62,24 +62,27 @@ def _differences(rows: Sequence[Mapping[str, Any]], agent: str, ref: str) -> lis
             - objective_pair(by[ref][k], by["passive"][k]) for k in by[agent]]
 
 
-def _quarter_car(agent: str, plant: str, frequency: float, amplitude: float
-                 ) -> tuple[list[float], str]:
+def _quarter_car(agent: str, plant: str) -> tuple[Any, str, str]:
+    """``run(scenarios) -> rows``, the agent's row key and the reference's (the plant's
+    validation-best law): the policies built once, run on any sines."""
     from hps_gym.analysis import main_job, rollout
 
     law = main_job.best_law(plant)
-    pols = [p for p in main_job.classical_policies(plant, extras=False)
-            if p.key in ("passive", law)]
     student = main_job.agent_policy(agent)
-    rows = rollout.run([*pols, student], scenarios(frequency, amplitude), plant,
-                       replay=False, progress=False)
-    return _differences(rows, student.key, law), law
+    pols = [*(p for p in main_job.classical_policies(plant, extras=False)
+              if p.key in ("passive", law)), student]
+
+    def run(scen: list[Any]) -> list[dict[str, Any]]:
+        return rollout.run(pols, scen, plant, replay=False, progress=False)
+
+    return run, student.key, law
 
 
-def _half_truck(agent: str, plant: str, frequency: float, amplitude: float,
-                tuning: Mapping[str, Any]) -> tuple[list[float], str]:
+def _half_truck(agent: str, plant: str, tuning: Mapping[str, Any]) -> tuple[Any, str, str]:
+    """As :func:`_quarter_car` for a half-truck agent, its reference its own base."""
     from hps_gym.analysis.half_truck import policies
     from hps_gym.analysis.half_truck import scenarios as ht
-    from hps_gym.analysis.half_truck.rollout import run
+    from hps_gym.analysis.half_truck.rollout import run as ht_run
 
     pols = policies.policies(tuning["tuning"][plant], (agent,))
     student = next(p for p in pols if p.key.startswith(policies.AGENT_PREFIX))
@@ -87,8 +90,11 @@ def _half_truck(agent: str, plant: str, frequency: float, amplitude: float,
     if ref not in {p.key for p in pols}:
         raise SystemExit(f"agents.sine_band: {agent} has no base law on the {plant} plant")
     pols = [p for p in pols if p.key in ("passive", student.key, ref)]
-    rows = run(pols, ht.as_truck(scenarios(frequency, amplitude)), plant, progress=False)
-    return _differences(rows, student.key, ref), ref
+
+    def run(scen: list[Any]) -> list[dict[str, Any]]:
+        return ht_run(pols, ht.as_truck(scen), plant, progress=False)
+
+    return run, student.key, ref
 
 
 def measure(model: str, agent: str, plant: str, tuning: Mapping[str, Any] | None = None,
@@ -99,14 +105,12 @@ def measure(model: str, agent: str, plant: str, tuning: Mapping[str, Any] | None
     evaluation's run.json, for a half-truck agent)."""
     from hps_gym.analysis.statistics import t_interval
 
-    rows, ref = [], None
+    run, key, ref = (_half_truck(agent, plant, tuning or {}) if model == "half_truck"
+                     else _quarter_car(agent, plant))
+    rows = []
     for a in amplitudes:
         for f in frequencies:
-            if model == "half_truck":
-                d, ref = _half_truck(agent, plant, f, a, tuning or {})
-            else:
-                d, ref = _quarter_car(agent, plant, f, a)
-            e = t_interval(d)
+            e = t_interval(_differences(run(scenarios(f, a)), key, ref))
             rows.append({"amplitude": a, "frequency": f, "difference": round(e.mean, 2),
                          "low": round(e.low, 2), "high": round(e.high, 2), "n": e.n})
     return {"model": model, "agent": agent, "plant": plant, "versus": ref, "rows": rows}

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["cpu_name", "loadavg", "machine_meta", "versions"]
+__all__ = ["cpu_name", "load_1min", "loadavg", "machine_meta", "versions"]
 
 
 def loadavg() -> str:
@@ -18,6 +18,14 @@ def loadavg() -> str:
         return " ".join(f"{x:.2f}" for x in os.getloadavg())
     except OSError:  # pragma: no cover - not on Linux
         return "n/a"
+
+
+def load_1min() -> float | None:
+    """The 1-minute load average, rounded to 0.01 (None if unknown)."""
+    try:
+        return round(os.getloadavg()[0], 2)
+    except OSError:  # pragma: no cover - not on Linux
+        return None
 
 
 def cpu_name() -> str:

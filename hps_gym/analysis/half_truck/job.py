@@ -30,6 +30,7 @@ from hps_gym.analysis.half_truck import policies as pol
 from hps_gym.analysis.half_truck.rollout import run
 from hps_gym.analysis.processes import job_count, map_plants
 from hps_gym.analysis.report import csv_text
+from hps_gym.bench.machine import load_1min
 from hps_gym.files import write_atomic
 from hps_gym.plugins import agent_loaders
 
@@ -138,11 +139,9 @@ def write(out: str | Path, results: Sequence[dict[str, Any]], command: str, wall
 
 def mpc_stage(out: Path) -> tuple[list[dict[str, Any]], dict[str, Any]] | None:
     """The MPC stage's rows and record in ``out`` (``--mpc``), or None if it has not run."""
-    from hps_gym.analysis.half_truck import mpc
+    from hps_gym.analysis.half_truck import mpc_stages
 
-    if not (out / mpc.EPISODES).is_file() or not (out / mpc.RUN).is_file():
-        return None
-    return mpc.read_episodes(out / mpc.EPISODES), json.loads((out / mpc.RUN).read_text())
+    return mpc_stages.read(out)
 
 
 def render(out: str | Path) -> Path:
@@ -320,7 +319,7 @@ def _main_mpc(args: argparse.Namespace, plants: Sequence[str], jobs: int, comman
     records = tuning_records(run_json, plants)
     kept, kept_rows = mpc_stages.earlier(args.out, families, plants)
     stages = [*((s["families"], s["seeds"]) for s in kept), (families, args.mpc_seeds)]
-    t0, load = time.perf_counter(), mpc_stages.load_average()
+    t0, load = time.perf_counter(), load_1min()
     _log(args.quiet)(f"the law rows of {[list(f) for f, _ in stages]} (every stage) ...")
     laws = [r for p in plants for r in mpc_stages.law_rows(records[p], p, stages)]
     try:

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -31,7 +30,7 @@ from hps_gym.analysis.half_truck.rollout import run
 from hps_gym.analysis.report import csv_text
 from hps_gym.files import write_atomic
 
-__all__ = ["check_reproduced", "earlier", "law_rows", "load_average", "write"]
+__all__ = ["check_reproduced", "earlier", "law_rows", "read", "write"]
 
 MPC_KEYS = frozenset(v[0] for v in mpc.VARIANTS)
 """The row keys of the MPC rows (the rows a stage keeps)."""
@@ -42,16 +41,22 @@ def earlier(out: str | Path, families: Sequence[str], plants: Sequence[str]
     """The earlier stages in ``out`` that a stage of ``families`` on ``plants`` keeps
     (other families, the same plants and horizon), and their episode rows (MPC and law
     rows)."""
-    out = Path(out)
-    if not (out / mpc.RUN).is_file() or not (out / mpc.EPISODES).is_file():
+    found = read(out)
+    if found is None or found[1].get("horizon") != mpc.HORIZON:
         return [], []
-    meta = json.loads((out / mpc.RUN).read_text())
-    if meta.get("horizon") != mpc.HORIZON:
-        return [], []
+    rows, meta = found
     kept = [s for s in meta.get("stages", []) if not set(s["families"]) & set(families)
             and set(s["latency"]) == set(plants)]
     fams = {f for s in kept for f in s["families"]}
-    return kept, [r for r in mpc.read_episodes(out / mpc.EPISODES) if r["family"] in fams]
+    return kept, [r for r in rows if r["family"] in fams]
+
+
+def read(out: str | Path) -> tuple[list[dict[str, Any]], dict[str, Any]] | None:
+    """The MPC rows and record in the report folder ``out``, or None if no stage ran."""
+    out = Path(out)
+    if not (out / mpc.EPISODES).is_file() or not (out / mpc.RUN).is_file():
+        return None
+    return mpc.read_episodes(out / mpc.EPISODES), json.loads((out / mpc.RUN).read_text())
 
 
 def law_rows(record: Mapping[str, Any], plant: str,
@@ -119,11 +124,3 @@ def write(out: str | Path, results: Sequence[Mapping[str, Any]],
     write_atomic(out / mpc.EPISODES, csv_text([{k: r[k] for k in mpc.COLUMNS} for r in rows],
                                               mpc.COLUMNS))
     write_atomic(out / mpc.RUN, json.dumps(meta, indent=1) + "\n")
-
-
-def load_average() -> float | None:
-    """The 1-minute load average (None where the platform has none)."""
-    try:
-        return round(os.getloadavg()[0], 2)
-    except (OSError, AttributeError):
-        return None

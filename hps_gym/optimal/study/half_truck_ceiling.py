@@ -21,12 +21,13 @@ run again with a newer tuning record (:func:`add_laws`).
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
+
+from hps_gym.bench.machine import load_1min
 
 __all__ = ["AR_ROWS", "CONTROLLERS", "EPISODES", "EVALUATION_FAMILIES", "FAMILIES",
            "HELDOUT_EPISODES", "HELDOUT_LOADS", "LOADS", "add_agents", "add_heldout",
@@ -59,6 +60,8 @@ FAMILIES = {**{name: {"half_sine": "bump", "sine": "sine", "iso8608": "iso"}[roa
             **{name: "heldout" for name, _, _ in HELDOUT_EPISODES}}
 """The benchmark family (``sine``, ``bump``, ``iso``, ``heldout``) of each episode of
 :data:`EPISODES` (by its road's type) and :data:`HELDOUT_EPISODES`."""
+ROADS = {name: road for name, road, _ in (*EPISODES, *HELDOUT_EPISODES)}
+"""The road of each episode of :data:`EPISODES` and :data:`HELDOUT_EPISODES`, by name."""
 EVALUATION_FAMILIES = ("sine", "bump", "iso")
 """The families the ``all`` column averages (the benchmark's evaluation families)."""
 LOADS = ("full", "empty")
@@ -173,13 +176,12 @@ def add_road_models(record: Mapping[str, Any], command: str) -> dict[str, Any]:
 def _add(record: Mapping[str, Any], fill: Any, entry: dict[str, Any]) -> dict[str, Any]:
     """``record`` with ``fill(row, road)`` run on a copy of each row; ``entry`` joins its
     ``added`` list with the wall time and the load average at the start."""
-    episodes = {name: road for name, road, _ in (*EPISODES, *HELDOUT_EPISODES)}
-    load = round(os.getloadavg()[0], 2)
+    load = load_1min()
     t0 = time.perf_counter()
     rows = []
     for r in record["rows"]:
         out = dict(r)
-        fill(out, episodes[r["episode"]])
+        fill(out, ROADS[r["episode"]])
         rows.append(out)
     entry = {**entry, "wall_time_s": round(time.perf_counter() - t0, 1),
              "load_average_start": load}
@@ -264,12 +266,11 @@ def _heldout_plant(args: tuple[str, Mapping[str, Any], Sequence[tuple[str, list[
     plant, rec, kinds = args
     fills = [_road_model_fill if kind == "road_models" else _agents_fill(specs)[1]
              for kind, specs in kinds]
-    episodes = {name: road for name, road, _ in HELDOUT_EPISODES}
     with threadpool_limits(limits=1):
         rows = run_plant(plant, rec, HELDOUT_EPISODES, HELDOUT_LOADS)
         for row in rows:
             for fill in fills:
-                fill(row, episodes[row["episode"]])
+                fill(row, ROADS[row["episode"]])
     return rows
 
 
@@ -281,7 +282,7 @@ def add_heldout(record: Mapping[str, Any], records: Mapping[str, Mapping[str, An
     from hps_gym.analysis.processes import map_plants
 
     kinds = _added_kinds(record)
-    load = round(os.getloadavg()[0], 2)
+    load = load_1min()
     t0 = time.perf_counter()
     work = [(p, records[p], kinds) for p in records]
     new = [r for res in map_plants(_heldout_plant, work, jobs) for r in res]
@@ -427,7 +428,7 @@ def measure(records: Mapping[str, Mapping[str, Any]], plants: Sequence[str], job
     """The study's record: :func:`run_plant` of each plant (one process each)."""
     from hps_gym.analysis.processes import map_plants
 
-    load = round(os.getloadavg()[0], 2)
+    load = load_1min()
     t0 = time.perf_counter()
     results = map_plants(_run, [(p, records[p]) for p in plants], jobs)
     return {"command": command, "wall_time_s": round(time.perf_counter() - t0, 1),
